@@ -29,3 +29,41 @@ function(evar_add_test module)
   gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
+
+# Phantom cases shared by the case-based suites: generated once per build tree by
+# `evardeploy phantom` (CTest fixture `phantom_cases`) into
+# ${EVAR_PHANTOM_CASES_DIR}/<preset>-s<seed>/case.json. Every preset × seed below.
+set(EVAR_PHANTOM_CASES_DIR ${CMAKE_BINARY_DIR}/phantom-cases)
+set(EVAR_PHANTOM_PRESETS bifurcated-20 fenestrated tube oblique low-dose)
+set(EVAR_PHANTOM_SEEDS 1 2 3)
+
+function(evar_add_phantom_cases)
+  foreach(preset IN LISTS EVAR_PHANTOM_PRESETS)
+    foreach(seed IN LISTS EVAR_PHANTOM_SEEDS)
+      add_test(NAME phantom_case.${preset}.s${seed}
+        COMMAND $<TARGET_FILE:evardeploy> phantom --preset ${preset} --seed ${seed}
+                -o ${EVAR_PHANTOM_CASES_DIR}/${preset}-s${seed}
+        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+      set_tests_properties(phantom_case.${preset}.s${seed} PROPERTIES FIXTURES_SETUP phantom_cases TIMEOUT 300)
+    endforeach()
+  endforeach()
+endfunction()
+
+# evar_add_case_test(NAME [libs...]) — builds ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.cpp into
+# test_NAME, whose tests run after the phantom cases are generated (they read them through
+# tests/support/phantom_cases.hpp).
+function(evar_add_case_test name)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.cpp)
+  add_executable(test_${name} ${_srcs})
+  target_link_libraries(test_${name} PRIVATE GTest::gtest GTest::gtest_main ${ARGN})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  string(REPLACE ";" "," _presets "${EVAR_PHANTOM_PRESETS}")
+  string(REPLACE ";" "," _seeds "${EVAR_PHANTOM_SEEDS}")
+  target_compile_definitions(test_${name} PRIVATE
+    EVAR_SHARED_DIR="${EVAR_SHARED_DIR}" EVAR_DATA_DIR="${EVAR_DATA_DIR}"
+    EVAR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
+    EVAR_PHANTOM_CASES_DIR="${EVAR_PHANTOM_CASES_DIR}"
+    EVAR_PHANTOM_PRESETS="${_presets}" EVAR_PHANTOM_SEEDS="${_seeds}")
+  gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED phantom_cases)
+endfunction()

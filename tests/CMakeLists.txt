@@ -5,3 +5,7 @@ foreach(m IN LISTS EVAR_MODULES ITEMS app)
     add_subdirectory(${m})
   endif()
 endforeach()
+
+if(TARGET evardeploy)
+  evar_add_phantom_cases()
+endif()

@@ -131,7 +131,10 @@ std::vector<Field> view_fields(ViewParams& v, Vec3& iso) {
           {"isocenter_y_mm", &iso.y()},
           {"isocenter_z_mm", &iso.z()},
           {"isocenter_on_device", &v.isocenter_on_device},
-          {"random_sign", &v.random_sign}};
+          {"random_sign", &v.random_sign},
+          {"fit_device", &v.fit_device},
+          {"fit_margin", &v.fit_margin},
+          {"max_source_to_isocenter_mm", &v.max_source_to_isocenter_mm}};
 }
 
 std::vector<Field> render_fields(RenderParams& r) {
@@ -265,6 +268,11 @@ PhantomConfig load_config(const std::string& preset_file, const std::string& par
               c.view.carm.height_px <= 4096,
           where, ": view.width_px/height_px: expected 16..4096, found ", c.view.carm.width_px, " x ",
           c.view.carm.height_px);
+  require(c.view.fit_margin >= 0.0 && c.view.fit_margin < 0.4, where, ": view.fit_margin: expected 0..0.4, found ",
+          c.view.fit_margin);
+  require(c.view.max_source_to_isocenter_mm < c.view.carm.source_to_detector_mm, where,
+          ": view.max_source_to_isocenter_mm: expected less than source_to_detector_mm (",
+          c.view.carm.source_to_detector_mm, "), found ", c.view.max_source_to_isocenter_mm);
   require_positive(c.render.photons_per_pixel, where + ": render.photons_per_pixel");
   require_positive(c.lumen.grid_spacing_mm, where + ": lumen.grid_spacing_mm");
   return c;

@@ -31,12 +31,19 @@ struct PlacementParams {
   double fenestration_misalignment_mm = 1.0;   ///< ostium offset from its fenestration centre (random direction on the wall)
 };
 
-/// The C-arm view: C-arm parameters (FORMATS.md views[i].carm) and whether the isocenter is
-/// put on the device's centre.
+/// The C-arm view: C-arm parameters (FORMATS.md views[i].carm), whether the isocenter is
+/// put on the device's centre, and whether the device is framed (see framing.hpp).
 struct ViewParams {
   io::CarmParams carm;           ///< defaults: mobile C-arm, 2×2-binned detector (see defaults())
-  bool isocenter_on_device = true;
+  bool isocenter_on_device = true;  ///< isocenter = centre of the deployed wire's bounding box
   bool random_sign = false;      ///< flip each angle's sign with probability 1/2 (LAO/RAO, CRAN/CAUD)
+  /// Frame the whole device: if its projection does not fit the detector with `fit_margin`
+  /// on every side, the object is moved toward the detector (source_to_isocenter_mm grows,
+  /// as when the table is raised), which lowers the magnification, up to
+  /// `max_source_to_isocenter_mm`.
+  bool fit_device = true;
+  double fit_margin = 0.06;      ///< fraction of the detector width/height kept free on each side
+  double max_source_to_isocenter_mm = 820.0;  ///< ≥ 200 mm left between the device and the detector at SID 1020
 };
 
 struct PhantomConfig {

@@ -12,6 +12,7 @@
 #include "io/json_io.hpp"
 #include "io/mesh_io.hpp"
 #include "phantom/background.hpp"
+#include "phantom/framing.hpp"
 #include "phantom/lumen_surface.hpp"
 #include "phantom/tree_domain.hpp"
 
@@ -114,10 +115,18 @@ PhantomCase generate_case(const PhantomConfig& config) {
   clock.lap("deployment");
   c.truth = make_truth(c.device, c.placement, c.deployed);
   c.carm = c.config.view.carm;
-  if (c.config.view.isocenter_on_device) {
-    Vec3 mean = Vec3::Zero();
-    for (const io::TruthStent& s : c.truth.stents) mean += s.barycenter_mm;
-    c.carm.isocenter_mm = mean / static_cast<double>(c.truth.stents.size());
+  const ViewParams& view = c.config.view;
+  if (view.isocenter_on_device || view.fit_device) {
+    std::vector<Vec3> wire;
+    for (const io::TruthStent& s : c.truth.stents) wire.insert(wire.end(), s.points_mm.begin(), s.points_mm.end());
+    if (view.isocenter_on_device)
+      c.carm = frame_points(c.carm, wire, view.fit_device ? view.fit_margin : 0.5,
+                            view.fit_device ? view.max_source_to_isocenter_mm : c.carm.source_to_isocenter_mm);
+    log::info("phantom: view isocenter (", c.carm.isocenter_mm.x(), ", ", c.carm.isocenter_mm.y(), ", ",
+              c.carm.isocenter_mm.z(), ") mm, source_to_isocenter ", c.carm.source_to_isocenter_mm, " mm");
+    if (view.fit_device && !projected_extent(c.carm, wire, 0.0).fits)
+      log::warn("phantom: the device does not fit in the view even at source_to_isocenter_mm = ",
+               c.carm.source_to_isocenter_mm, "; some stents are outside the image");
   }
   const carm::Camera camera = carm::from_carm(c.carm, "phantom: view");
   c.projection = camera.matrix();
