@@ -33,12 +33,8 @@ void run(const PhantomOptions& o) {
             << c.lumen.num_triangles() << " triangles, view " << c.carm.width_px << "x" << c.carm.height_px << " at "
             << std::fixed << std::setprecision(1) << c.carm.primary_angle_deg << " / " << c.carm.secondary_angle_deg
             << " deg -> " << o.output << "\n  times:";
-  double total = 0.0;
-  for (const auto& [step, s] : c.timings_s) {
-    std::cout << " " << step << " " << std::setprecision(2) << s << " s;";
-    total += s;
-  }
-  std::cout << " total " << total << " s\n";
+  for (const auto& [step, s] : c.timings_s) std::cout << " " << step << " " << std::setprecision(2) << s << " s;";
+  std::cout << " total " << c.total_s << " s\n";
 }
 
 const evar::app::CommandRegistration registration{"phantom", [](CLI::App& app) {

@@ -37,19 +37,28 @@ std::vector<SolidObject> patient_background(const VesselTree& tree, const Backgr
     const double cortex = mu::kCorticalBone - mu::kWater, cancellous = mu::kCancellousBone - mu::kWater;
     const double phase = rng.uniform(0.0, period);
     const double sway = rng.uniform(-4.0, 4.0);  // mild scoliosis
+    // Vertebral body: a barrel (elliptic cylinder with rounded rims) of cancellous bone in a
+    // cortical shell ~1.5 mm thick; seen tangentially the shell gives the denser rim and
+    // endplates of a radiograph (dense: dark here). Lumbar body ≈ 46 × 34 mm, 27 mm high (disc 9 mm).
+    const Vec3 barrel(1.25, 1.25, 1.3);
+    const auto shelled = [&](const Vec3& c, const Vec3& semi, double shell, bool cylinder, double core_mu) {
+      SolidObject outer = solid(c, semi, cylinder, cortex), inner = solid(c, semi - Vec3::Constant(shell), cylinder,
+                                                                          core_mu - cortex);
+      if (cylinder) outer.rounding = inner.rounding = barrel;
+      out.push_back(outer);
+      out.push_back(inner);
+    };
+    // Posterior elements: cortical shells around cancellous bone (they read as the oval
+    // "eyes" of the pedicles and the teardrop of the spinous process on AP views).
     for (double z = lo.z() - 60.0 + phase; z < hi.z() + 60.0; z += period) {
       const Vec3 c = spine_c + Vec3(sway * std::sin(z / 150.0), 0.0, z);
-      out.push_back(solid(c, Vec3(23.0, 17.0, 13.5), true, cortex));                  // body with cortex
-      out.push_back(solid(c, Vec3(21.5, 15.5, 12.0), true, cancellous - cortex));     // cancellous core
-      // Posterior elements: cortical tubes around cancellous bone; as solids, an average of
-      // the two (they look like rings and teardrops, fainter than the bodies, on AP views).
-      const double posterior = 0.5 * (cortex + cancellous);
+      shelled(c, Vec3(23.0, 17.0, 13.5), 1.5, true, cancellous);                          // body
       for (double s : {-1.0, 1.0}) {
-        out.push_back(solid(c + Vec3(s * 16.0, 22.0, 2.0), Vec3(5.0, 6.0, 7.0), false, posterior));   // pedicle
-        out.push_back(solid(c + Vec3(s * 36.0, 30.0, 0.0), Vec3(16.0, 4.0, 5.0), false, posterior));  // transverse process
+        shelled(c + Vec3(s * 16.0, 22.0, 3.0), Vec3(4.5, 8.0, 7.0), 1.2, false, cancellous);   // pedicle (runs AP)
+        shelled(c + Vec3(s * 36.0, 30.0, 1.0), Vec3(15.0, 4.0, 4.5), 1.0, false, cancellous);  // transverse process
       }
-      out.push_back(solid(c + Vec3(0.0, 36.0, -2.0), Vec3(14.0, 4.0, 10.0), false, posterior));  // lamina
-      out.push_back(solid(c + Vec3(0.0, 50.0, -6.0), Vec3(3.5, 9.0, 9.0), false, posterior));    // spinous process
+      shelled(c + Vec3(0.0, 36.0, -2.0), Vec3(14.0, 4.0, 10.0), 1.0, false, cancellous);   // lamina
+      shelled(c + Vec3(0.0, 50.0, -6.0), Vec3(3.5, 9.0, 9.0), 1.0, false, cancellous);     // spinous process
     }
   }
   for (int k = 0; k < params.gas_pockets; ++k) {

@@ -22,9 +22,11 @@ struct DeployedStent {
   int nodes_in_contact = 0;        ///< nodes whose wire surface touches the wall (gap ≤ 0.05 mm)
 };
 
-/// Deploys every stent (in device order) inside `lumen` (the true lumen: a TreeDomain).
-/// Throws fem::ConvergenceError (an evar::Error) naming the stent if a stage does not
-/// converge: no partial truth.
+/// Deploys every stent (in device order) inside `lumen` (the true lumen: a TreeDomain),
+/// in parallel (TBB; `lumen` is queried concurrently through its const interface). The
+/// result does not depend on the thread count. Throws fem::ConvergenceError (an
+/// evar::Error) naming the first failing stent (device order) if a stage does not converge:
+/// no partial truth.
 std::vector<DeployedStent> deploy_stents(const device::Device& device, const DevicePlacement& placement,
                                          const geometry::SignedDistanceDomain& lumen);
 

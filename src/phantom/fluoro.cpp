@@ -56,7 +56,15 @@ Interval solid_interval(const SolidObject& s, const Vec3& o, const Vec3& d) {
   const Vec3 inv = s.semi_axes_mm.cwiseInverse();
   const Vec3 ol = inv.asDiagonal() * (s.axes.transpose() * (o - s.center_mm));
   const Vec3 dl = inv.asDiagonal() * (s.axes.transpose() * d);
-  return s.cylinder ? ray_unit_cylinder_local(ol, dl) : ray_unit_ball_local(ol, dl);
+  if (!s.cylinder) return ray_unit_ball_local(ol, dl);
+  Interval r = ray_unit_cylinder_local(ol, dl);
+  if (s.rounding.x() > 0.0 && !r.empty()) {
+    // The same affine frame scaled by the rounding: the ray parameter t is unchanged.
+    const Vec3 k = s.rounding.cwiseInverse();
+    const Interval e = ray_unit_ball_local(k.asDiagonal() * ol, k.asDiagonal() * dl);
+    r = {std::max(r.t0, e.t0), std::min(r.t1, e.t1)};
+  }
+  return r;
 }
 
 }  // namespace

@@ -61,6 +61,10 @@ struct SolidObject {
   Mat3 axes = Mat3::Identity();  ///< orthonormal columns
   Vec3 semi_axes_mm = Vec3::Ones();  ///< along axes' columns (cylinder: radii x, y; half height z)
   bool cylinder = false;
+  /// Cylinder only: also clipped by the ellipsoid of semi-axes semi_axes_mm ∘ rounding
+  /// (each > 1; zero: not clipped), which rounds its rims (a vertebral body's barrel shape:
+  /// (1.25, 1.25, 1.25) leaves the flat ends 75 % of the width wide).
+  Vec3 rounding = Vec3::Zero();
   double excess_mu_per_mm = mu::kWater;
 };
 

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <tbb/task_group.h>
+
 #include "carm/carm_geometry.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -95,6 +97,7 @@ FluoroScene make_scene(const PhantomCase& c) {
 PhantomCase generate_case(const PhantomConfig& config) {
   PhantomCase c;
   c.config = config;
+  const auto start = std::chrono::steady_clock::now();
   Stopwatch clock(c.timings_s);
   c.device = device::load_device(config.device);
   clock.lap("device");
@@ -107,12 +110,26 @@ PhantomCase generate_case(const PhantomConfig& config) {
     c.placement = place_device(c.device, c.tree, c.config.placement, c.config.seed);
   }
   clock.lap("anatomy and placement");
-  c.lumen = lumen_surface(c.tree, c.config.lumen);
-  c.centerline = vessel_centerline(c.tree, c.config.centerline_side_branches);
-  clock.lap("lumen surface");
-  const TreeDomain true_lumen(c.tree);  // the analytic wall that lumen.vtp approximates
-  c.deployed = deploy_stents(c.device, c.placement, true_lumen);
-  clock.lap("deployment");
+  // The lumen surface (for the case folder) and the deployment (against the analytic wall)
+  // are independent: the surface is contoured while the stents deploy.
+  double surface_s = 0.0;
+  tbb::task_group surface_task;
+  surface_task.run([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    c.lumen = lumen_surface(c.tree, c.config.lumen);
+    c.centerline = vessel_centerline(c.tree, c.config.centerline_side_branches);
+    surface_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  try {
+    const TreeDomain true_lumen(c.tree);  // the analytic wall that lumen.vtp approximates
+    c.deployed = deploy_stents(c.device, c.placement, true_lumen);
+  } catch (...) {
+    surface_task.wait();  // it writes into c: finish before unwinding
+    throw;
+  }
+  surface_task.wait();
+  clock.lap("deployment and lumen surface");
+  c.timings_s.emplace_back("(lumen surface alone)", surface_s);
   c.truth = make_truth(c.device, c.placement, c.deployed);
   c.carm = c.config.view.carm;
   const ViewParams& view = c.config.view;
@@ -134,6 +151,7 @@ PhantomCase generate_case(const PhantomConfig& config) {
   c.image = render_fluoro(c.scene, camera, c.carm.width_px, c.carm.height_px, c.carm.pixel_pitch_mm, c.config.render,
                           c.config.seed);
   clock.lap("rendering");
+  c.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
 }
 

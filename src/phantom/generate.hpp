@@ -32,7 +32,9 @@ struct PhantomCase {
   io::CarmParams carm;            ///< the view's C-arm (isocenter resolved)
   Mat34 projection = Mat34::Zero();
   Image2D image;                  ///< 16-bit detector image
-  std::vector<std::pair<std::string, double>> timings_s;  ///< per step, wall time
+  /// Per step, wall time (s); steps in parentheses overlap others (run concurrently).
+  std::vector<std::pair<std::string, double>> timings_s;
+  double total_s = 0.0;           ///< wall time of generate_case (s)
 };
 
 /// Generates the case (nothing is written). The device is a built-in name or a device.json

@@ -46,6 +46,53 @@ TreeDomain::TreeDomain(const VesselTree& tree, double reach_mm)
           cells_[static_cast<std::size_t>(i) + static_cast<std::size_t>(n_[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(n_[1]) * k)]
               .push_back(static_cast<int>(s));
   }
+  prune_cells();
+}
+
+double TreeDomain::capsule_value(const Segment& g, const Vec3& x) {
+  const Vec3 ab = g.b - g.a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((x - g.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (x - (g.a + t * ab)).norm() - ((1.0 - t) * g.ra + t * g.rb);
+}
+
+void TreeDomain::prune_cells() {
+  // Within a cell, a segment can only be its tube's nearest capsule somewhere in the cell if
+  // its lowest possible value there is not above another segment's highest. A capsule value
+  // f(x) = |x − c(t(x))| − r(t(x)) is Lipschitz with constant 1 + |rb − ra| / |ab| (distance
+  // to the segment: 1; the radius through t(x): |rb − ra| / |ab|), so over the cell it lies
+  // within f(centre) ± h·k, h the half-diagonal. Dropping the others changes no result (the
+  // minimiser at any point of the cell is kept, ties included), and cuts the sac's cells
+  // from every sac segment to the few facing them.
+  const double h = 0.5 * std::sqrt(3.0) * cell_;
+  std::vector<double> lower, upper_min(static_cast<std::size_t>(tubes_));
+  for (int k = 0; k < n_[2]; ++k)
+    for (int j = 0; j < n_[1]; ++j)
+      for (int i = 0; i < n_[0]; ++i) {
+        std::vector<int>& list = cells_[static_cast<std::size_t>(i) + static_cast<std::size_t>(n_[0]) *
+                                            (static_cast<std::size_t>(j) + static_cast<std::size_t>(n_[1]) * k)];
+        if (list.size() < 2) continue;
+        const Vec3 centre = origin_ + cell_ * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        std::fill(upper_min.begin(), upper_min.end(), std::numeric_limits<double>::infinity());
+        lower.resize(list.size());
+        for (std::size_t c = 0; c < list.size(); ++c) {
+          const Segment& g = segments_[static_cast<std::size_t>(list[c])];
+          const double len = (g.b - g.a).norm();
+          const double slope = len > 0.0 ? 1.0 + std::abs(g.rb - g.ra) / len : 1.0;
+          const double f = capsule_value(g, centre);
+          lower[c] = f - h * slope;
+          double& u = upper_min[static_cast<std::size_t>(g.tube)];
+          u = std::min(u, f + h * slope);
+        }
+        std::size_t kept = 0;
+        for (std::size_t c = 0; c < list.size(); ++c) {
+          const int tube = segments_[static_cast<std::size_t>(list[c])].tube;
+          // 1e-9 mm: round-off in the bounds must never drop the minimiser.
+          if (lower[c] <= upper_min[static_cast<std::size_t>(tube)] + 1e-9) list[kept++] = list[c];
+        }
+        list.resize(kept);
+        list.shrink_to_fit();
+      }
 }
 
 int TreeDomain::cell_index(const Vec3& x) const {
@@ -78,7 +125,12 @@ geometry::DistanceSample TreeDomain::evaluate_over(const Vec3& x, bool derivativ
     Vec3 g = Vec3::Zero();
     Mat3 H = Mat3::Zero();
   };
-  std::vector<Best> best(static_cast<std::size_t>(tubes_));
+  // Per-tube scratch without a heap allocation per query (trees have 6 tubes).
+  constexpr int kStackTubes = 8;
+  std::array<Best, kStackTubes> stack_best;
+  std::vector<Best> heap_best;
+  if (tubes_ > kStackTubes) heap_best.resize(static_cast<std::size_t>(tubes_));
+  Best* best = tubes_ > kStackTubes ? heap_best.data() : stack_best.data();
   for (int s : candidates) {
     const Segment& g = segments_[static_cast<std::size_t>(s)];
     const Vec3 ab = g.b - g.a;
@@ -88,7 +140,7 @@ geometry::DistanceSample TreeDomain::evaluate_over(const Vec3& x, bool derivativ
     const Vec3 d = x - (g.a + t * ab);
     const double dist = d.norm();
     const double f = dist - ((1.0 - t) * g.ra + t * g.rb);
-    Best& b = best[static_cast<std::size_t>(g.tube)];
+    Best& b = best[g.tube];
     if (f >= b.f) continue;
     b.f = f;
     if (!derivatives) continue;
@@ -112,7 +164,7 @@ geometry::DistanceSample TreeDomain::evaluate_over(const Vec3& x, bool derivativ
   Vec3 grad = Vec3::Zero();
   Mat3 hess = Mat3::Zero();
   for (int t = 0; t < tubes_; ++t) {
-    Best b = best[static_cast<std::size_t>(t)];
+    Best b = best[t];
     if (!(b.f < inf)) continue;
     for (const Cap& c : caps_[static_cast<std::size_t>(t)]) {
       if ((x - c.point).norm() > c.reach) continue;

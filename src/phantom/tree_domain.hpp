@@ -6,9 +6,9 @@
 // written surface is within a fraction of a millimetre of it, see lumen_surface.hpp).
 //
 // Queries first look at the tube segments registered in a uniform grid cell around the
-// point (segments within their radius + `reach_mm`), so a query near the wall costs
-// O(segments nearby); farther than reach_mm outside, all segments are used (exact, slow,
-// rare).
+// point (segments within their radius + `reach_mm` that can be their tube's nearest
+// somewhere in the cell), so a query near the wall costs O(segments nearby); farther than
+// reach_mm outside, all segments are used (exact, slow, rare).
 #include <array>
 #include <vector>
 
@@ -40,11 +40,15 @@ private:
   geometry::DistanceSample evaluate(const Vec3& x, bool derivatives) const;
   geometry::DistanceSample evaluate_over(const Vec3& x, bool derivatives, const std::vector<int>& candidates) const;
   int cell_index(const Vec3& x) const;
+  /// The capsule's value f = distance to the segment − interpolated radius (mm).
+  static double capsule_value(const Segment& g, const Vec3& x);
+  /// Drops from every cell the segments that cannot be their tube's nearest in that cell.
+  void prune_cells();
 
   std::vector<Segment> segments_;
   std::vector<std::vector<Cap>> caps_;  ///< per tube
   int tubes_ = 0;
-  double fillet_ = 0.0, reach_ = 0.0, cell_ = 4.0;
+  double fillet_ = 0.0, reach_ = 0.0, cell_ = 2.0;
   Vec3 origin_ = Vec3::Zero();
   std::array<int, 3> n_{0, 0, 0};
   std::vector<std::vector<int>> cells_;  ///< segment indices per cell
