@@ -1,9 +1,8 @@
 // ITK translation unit: only ITK and the standard library (no Eigen, see vesselness.hpp).
+// The reference implementation of the measure; detection uses vesselness_separable.cpp.
 #include "imaging/vesselness.hpp"
 
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 
 #include <itkHessianToObjectnessMeasureImageFilter.h>
 #include <itkImage.h>
@@ -13,23 +12,15 @@
 
 namespace evar::imaging {
 
-std::vector<float> frangi_vesselness(const std::vector<float>& pixels, int width, int height,
-                                     double pitch_u_mm, double pitch_v_mm,
-                                     const VesselnessParams& params) {
+std::vector<float> frangi_vesselness_itk(std::span<const float> pixels, int width, int height,
+                                         double pitch_u_mm, double pitch_v_mm,
+                                         const VesselnessParams& params) {
   using Image = itk::Image<float, 2>;
   using Hessian = itk::Image<itk::SymmetricSecondRankTensor<float, 2>, 2>;
   using Objectness = itk::HessianToObjectnessMeasureImageFilter<Hessian, Image>;
   using MultiScale = itk::MultiScaleHessianBasedMeasureImageFilter<Image, Hessian, Image>;
 
-  // Callers are the library's own detection code, which validates its input first; these
-  // are invariants, reported as std::invalid_argument so that misuse is not silent.
-  if (width <= 0 || height <= 0 || pixels.size() != static_cast<std::size_t>(width) * height)
-    throw std::invalid_argument("frangi_vesselness: buffer of " + std::to_string(pixels.size()) +
-                                " pixels does not match " + std::to_string(width) + " x " +
-                                std::to_string(height));
-  if (!(pitch_u_mm > 0.0) || !(pitch_v_mm > 0.0) || !(params.sigma_min_mm > 0.0) ||
-      params.sigma_max_mm < params.sigma_min_mm || params.sigma_steps < 1)
-    throw std::invalid_argument("frangi_vesselness: pitch and scales must be positive and ordered");
+  detail::check_vesselness_args(pixels.size(), width, height, pitch_u_mm, pitch_v_mm, params);
 
   // Wrap the caller's buffer without copying: ITK reads it, never writes or frees it.
   auto importer = itk::ImportImageFilter<float, 2>::New();

@@ -2,15 +2,21 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <span>
 #include <cmath>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/log.hpp"
 #include "imaging/vesselness.hpp"
 
 namespace evar::imaging {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 double max_stent_radius_mm(const DetectionContext& context) {
   double r = 0.0;
@@ -51,6 +57,7 @@ double typical_px_per_mm(const DetectionContext& context) {
 
 WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
                          const DetectionParams& params, double px_per_mm) {
+  const auto t0 = Clock::now();
   WireMap map;
   map.width = view.width;
   map.height = view.height;
@@ -58,7 +65,10 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
 
   // --- mask: a band around every projected centerline line, wide enough for the largest
   // stent (band_factor leaves room for oversizing, ovalisation and centerline offset).
-  cv::Mat band = cv::Mat::zeros(view.height, view.width, CV_8U);
+  // Drawn straight into the map's buffer (no full-size temporary: on this machine a page
+  // fault costs more than the pixel work of most steps).
+  map.band.assign(n, 0);
+  cv::Mat band(view.height, view.width, CV_8U, map.band.data());
   const double radius_mm = params.band_factor * max_stent_radius_mm(context);
   for (const auto& path : context.paths) {
     for (std::size_t i = 0; i + 1 < path.points_px.size(); ++i) {
@@ -69,16 +79,17 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
     }
   }
   const cv::Rect roi = cv::boundingRect(band);
-  map.band.assign(band.datastart, band.dataend);
   map.normalized.assign(n, 1.0f);
   map.vesselness.assign(n, 0.0f);
   map.wire.assign(n, 0);
   map.component.assign(n, 0);
+  map.orientation.assign(n, 0.0f);
   if (roi.area() == 0) return map;  // no centerline inside the image: nothing to find
   map.roi_u0 = roi.x;
   map.roi_v0 = roi.y;
   map.roi_width = roi.width;
   map.roi_height = roi.height;
+  const auto t_band = Clock::now();
 
   // --- background normalisation: a grey closing (max filter) wider than wires and
   // markers removes them, a blur smooths the result; view / background puts the
@@ -93,7 +104,8 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   cv::GaussianBlur(background, background, cv::Size(), 0.5 * k);
   cv::max(background, 1e-6, background);
   cv::Mat normalized;
-  cv::divide(image, background, normalized);
+  cv::divide(image, background, normalized);  // a new, continuous ROI-sized buffer
+  const auto t_background = Clock::now();
 
   // --- Frangi vesselness; sigmas bracket the wire's apparent half-width. For a bar of
   // width w the scale-normalised line response peaks near sigma = w/(2·sqrt(3)) ≈ 0.3 w and
@@ -106,22 +118,21 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   vp.sigma_steps = params.frangi_scales;
   vp.beta = params.frangi_beta;
   vp.gamma = params.frangi_gamma;
-  std::vector<float> roi_pixels(static_cast<std::size_t>(roi.area()));
-  for (int v = 0; v < roi.height; ++v)
-    std::copy_n(normalized.ptr<float>(v), roi.width, roi_pixels.data() + static_cast<std::size_t>(v) * roi.width);
   const std::vector<float> vroi =
-      frangi_vesselness(roi_pixels, roi.width, roi.height, view.spacing_mm.x(), view.spacing_mm.y(), vp);
+      frangi_vesselness(std::span<const float>(normalized.ptr<float>(), static_cast<std::size_t>(roi.area())), roi.width,
+                        roi.height, view.spacing_mm.x(), view.spacing_mm.y(), vp);
+  const auto t_frangi = Clock::now();
 
   std::vector<float> in_band;
   in_band.reserve(static_cast<std::size_t>(roi.area()));
   float vmax = 0.0f;
   for (int v = 0; v < roi.height; ++v) {
+    const std::size_t row = static_cast<std::size_t>(roi.x) + static_cast<std::size_t>(v + roi.y) * view.width;
+    std::copy_n(normalized.ptr<float>(v), roi.width, map.normalized.data() + row);
     for (int u = 0; u < roi.width; ++u) {
-      const std::size_t g = static_cast<std::size_t>(u + roi.x) + static_cast<std::size_t>(v + roi.y) * view.width;
-      map.normalized[g] = normalized.at<float>(v, u);
-      if (!map.band[g]) continue;
+      if (!map.band[row + u]) continue;
       const float x = vroi[static_cast<std::size_t>(u) + static_cast<std::size_t>(v) * roi.width];
-      map.vesselness[g] = x;
+      map.vesselness[row + u] = x;
       vmax = std::max(vmax, x);
     }
   }
@@ -129,35 +140,43 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   // Otsu between "wire" and "not wire" among responding pixels: the zero mass (wrong sign
   // of curvature) would otherwise dominate the histogram.
   const float floor = 0.02f * vmax;
-  for (std::size_t g = 0; g < n; ++g)
-    if (map.vesselness[g] > floor) in_band.push_back(map.vesselness[g]);
+  for (int v = 0; v < roi.height; ++v) {
+    const float* row = map.vesselness.data() + static_cast<std::size_t>(roi.x) + static_cast<std::size_t>(v + roi.y) * view.width;
+    for (int u = 0; u < roi.width; ++u)
+      if (row[u] > floor) in_band.push_back(row[u]);  // 0 outside the band
+  }
   if (in_band.size() < 16) return map;
   map.high_threshold = otsu_threshold(in_band, vmax);
   map.low_threshold = params.hysteresis_low_ratio * map.high_threshold;
 
-  // --- hysteresis: keep low-threshold components that contain a high-threshold pixel and
-  // are long enough to be wire (area ≥ length · apparent width).
-  cv::Mat low(view.height, view.width, CV_8U, cv::Scalar(0));
-  for (std::size_t g = 0; g < n; ++g)
-    if (map.vesselness[g] >= map.low_threshold) low.data[g] = 1;
+  // --- hysteresis, on the ROI: keep low-threshold components that contain a
+  // high-threshold pixel and are long enough to be wire (area ≥ length · apparent width).
+  auto global = [&](int u, int v) { return static_cast<std::size_t>(u + roi.x) + static_cast<std::size_t>(v + roi.y) * view.width; };
+  cv::Mat low(roi.height, roi.width, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) low.at<std::uint8_t>(v, u) = map.vesselness[global(u, v)] >= map.low_threshold;
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
   std::vector<char> has_high(static_cast<std::size_t>(count), 0);
-  const int* lab = labels.ptr<int>();
-  for (std::size_t g = 0; g < n; ++g)
-    if (lab[g] > 0 && map.vesselness[g] >= map.high_threshold) has_high[static_cast<std::size_t>(lab[g])] = 1;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      const int c = labels.at<int>(v, u);
+      if (c > 0 && map.vesselness[global(u, v)] >= map.high_threshold) has_high[static_cast<std::size_t>(c)] = 1;
+    }
   const double min_area = params.min_component_mm * px_per_mm * std::max(1.0, wire_px);
   std::vector<int> relabel(static_cast<std::size_t>(count), 0);
   for (int c = 1; c < count; ++c)
     if (has_high[static_cast<std::size_t>(c)] && stats.at<int>(c, cv::CC_STAT_AREA) >= min_area)
       relabel[static_cast<std::size_t>(c)] = ++map.component_count;
-  for (std::size_t g = 0; g < n; ++g) {
-    const int c = relabel[static_cast<std::size_t>(std::max(0, lab[g]))];
-    if (c > 0) {
-      map.wire[g] = 1;
-      map.component[g] = c;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      const int c = relabel[static_cast<std::size_t>(labels.at<int>(v, u))];
+      if (c > 0) {
+        map.wire[global(u, v)] = 1;
+        map.component[global(u, v)] = c;
+      }
     }
-  }
+  const auto t_hysteresis = Clock::now();
 
   // --- wire direction: the Hessian eigenvector of the smaller-magnitude eigenvalue (along
   // the line), at the wire's own scale; lets the separation follow a wire through a
@@ -168,7 +187,6 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   cv::Sobel(g, dxx, CV_32F, 2, 0, 3);
   cv::Sobel(g, dyy, CV_32F, 0, 2, 3);
   cv::Sobel(g, dxy, CV_32F, 1, 1, 3);
-  map.orientation.assign(n, 0.0f);
   for (int v = 0; v < roi.height; ++v)
     for (int u = 0; u < roi.width; ++u) {
       const std::size_t gi = static_cast<std::size_t>(u + roi.x) + static_cast<std::size_t>(v + roi.y) * view.width;
@@ -180,6 +198,9 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
       along = std::fmod(along + 2.0 * M_PI, M_PI);
       map.orientation[gi] = static_cast<float>(along);
     }
+  log::debug("compute_wire_map: ROI ", roi.width, " x ", roi.height, " px; band ", ms(t0, t_band), " ms, background ",
+             ms(t_band, t_background), " ms, Frangi ", ms(t_background, t_frangi), " ms, thresholds and hysteresis ",
+             ms(t_frangi, t_hysteresis), " ms, orientation ", ms(t_hysteresis, Clock::now()), " ms");
   return map;
 }
 
