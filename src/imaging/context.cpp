@@ -62,8 +62,10 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
     e.height_mm = spec.height_mm;
     e.diameter_mm = spec.diameter_mm;
     e.wire_length_mm = st.path.length_mm();
-    e.markers = static_cast<int>(st.markers_mm.size());
-    for (const auto& f : st.fenestrations) e.markers += static_cast<int>(f.markers_mm.size());
+    e.marker_positions_mm = st.markers_mm;
+    for (const auto& f : st.fenestrations)
+      e.marker_positions_mm.insert(e.marker_positions_mm.end(), f.markers_mm.begin(), f.markers_mm.end());
+    e.markers = static_cast<int>(e.marker_positions_mm.size());
     ctx.stents.push_back(e);
     ctx.branches[k].stents.push_back(static_cast<int>(i));
   }

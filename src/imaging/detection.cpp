@@ -75,6 +75,9 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
       prev = st.position_mm;
       require_positive(st.height_mm, cat("detect_stents: stent ", i, " height_mm"));
       require_positive(st.diameter_mm, cat("detect_stents: stent ", i, " diameter_mm"));
+      require(st.marker_positions_mm.empty() || st.marker_positions_mm.size() == static_cast<std::size_t>(st.markers),
+              "detect_stents: stent ", i, " has ", st.markers, " marker(s) but ", st.marker_positions_mm.size(),
+              " expected marker position(s)");
     }
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
@@ -82,6 +85,49 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   require(!ctx.branches.front().stents.empty(), "detect_stents: the main branch has no stent");
   require_positive(ctx.wire_diameter_mm, "detect_stents: wire_diameter_mm");
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
+}
+
+// Lumen radius (mm) of `path` at arc length `s_mm`, linear between points; 0 if unknown.
+double lumen_radius_at(const ProjectedPath& path, double s_mm) {
+  if (path.radius_mm.empty()) return 0.0;
+  const auto it = std::lower_bound(path.arc_mm.begin(), path.arc_mm.end(), s_mm);
+  if (it == path.arc_mm.begin()) return path.radius_mm.front();
+  if (it == path.arc_mm.end()) return path.radius_mm.back();
+  const std::size_t i = static_cast<std::size_t>(it - path.arc_mm.begin());
+  const double span = path.arc_mm[i] - path.arc_mm[i - 1];
+  const double f = span > 0.0 ? (s_mm - path.arc_mm[i - 1]) / span : 0.0;
+  return path.radius_mm[i - 1] + f * (path.radius_mm[i] - path.radius_mm[i - 1]);
+}
+
+// Count-only markers: each goes to the observed stent whose hull holds it, or the nearest
+// within `reach_px` (markers sit on the graft, close to the hull).
+void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, std::vector<StentObservation>& obs,
+                            int& unassigned) {
+  for (const Vec2& m : markers) {
+    double best = std::numeric_limits<double>::infinity();
+    int owner = -1;
+    for (const auto& o : obs) {
+      if (!o.observed || o.hull_px.size() < 3) continue;
+      // Distance from m to the hull polygon, 0 inside.
+      bool inside = true;
+      double dmin = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < o.hull_px.size(); ++k) {
+        const Vec2 a = o.hull_px[k], e = o.hull_px[(k + 1) % o.hull_px.size()] - a;
+        const double cross = e.x() * (m - a).y() - e.y() * (m - a).x();
+        inside = inside && cross >= 0.0;  // positive shoelace orientation
+        const double t = std::clamp((m - a).dot(e) / std::max(1e-12, e.squaredNorm()), 0.0, 1.0);
+        dmin = std::min(dmin, (m - a - t * e).norm());
+      }
+      const double d = inside ? 0.0 : dmin;
+      if (d < best) { best = d; owner = o.stent_index; }
+    }
+    if (owner >= 0 && best <= reach_px) {
+      obs[static_cast<std::size_t>(owner)].markers_px.push_back(m);
+      obs[static_cast<std::size_t>(owner)].marker_indices.push_back(-1);
+    } else {
+      ++unassigned;
+    }
+  }
 }
 
 }  // namespace
@@ -98,9 +144,17 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
 
   // Markers first: a gold marker is darker and wider than the wire, and its blob in the
   // wire map would widen the hull and the apparent diameters where it sits on the rim.
+  // With expected positions, twice the expected count of blobs may pass: the assignment
+  // rejects those no marker explains (a blob as dark as a marker would otherwise push a
+  // real one out).
   int expected = 0;
-  for (const auto& st : ctx.stents) expected += st.markers;
-  const std::vector<Vec2> markers = detect_markers(map, ppm, ctx.marker_diameter_mm, expected);
+  bool positioned = true;
+  for (const auto& st : ctx.stents) {
+    expected += st.markers;
+    positioned = positioned && (st.markers == 0 || !st.marker_positions_mm.empty());
+  }
+  const std::vector<Vec2> markers =
+      detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected);
   const double marker_clear_px = 0.5 * ctx.marker_diameter_mm * ppm + ctx.wire_diameter_mm * ppm + 1.0;
   auto on_marker = [&](const Vec2& p) {
     for (const Vec2& m : markers)
@@ -135,36 +189,37 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
                   params.end_band_fraction, r.sin_tilt, o);
   }
 
-  // Markers: the device says how many; each goes to the observed stent whose hull holds it
-  // (or the nearest, within two marker diameters: markers sit on the graft, close to it).
-  const double reach = 2.0 * ctx.marker_diameter_mm * ppm;
   int unassigned = 0;
-  for (const Vec2& m : markers) {
-    double best = std::numeric_limits<double>::infinity();
-    int owner = -1;
+  for (auto& o : obs) o.markers_expected = ctx.stents[static_cast<std::size_t>(o.stent_index)].markers;
+  if (positioned) {
+    std::vector<MarkerModel> models;
     for (const auto& o : obs) {
-      if (!o.observed || o.hull_px.size() < 3) continue;
-      // Distance from m to the hull polygon, 0 inside.
-      bool inside = true;
-      double dmin = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < o.hull_px.size(); ++k) {
-        const Vec2 a = o.hull_px[k], e = o.hull_px[(k + 1) % o.hull_px.size()] - a;
-        const double cross = e.x() * (m - a).y() - e.y() * (m - a).x();
-        inside = inside && cross >= 0.0;  // positive shoelace orientation
-        const double t = std::clamp((m - a).dot(e) / std::max(1e-12, e.squaredNorm()), 0.0, 1.0);
-        dmin = std::min(dmin, (m - a - t * e).norm());
-      }
-      const double d = inside ? 0.0 : dmin;
-      if (d < best) { best = d; owner = o.stent_index; }
+      const ExpectedStent& st = ctx.stents[static_cast<std::size_t>(o.stent_index)];
+      if (!o.observed || st.marker_positions_mm.empty()) continue;
+      const StentRegion& r = regions[static_cast<std::size_t>(o.stent_index)];
+      const double radius = 0.5 * st.diameter_mm;
+      const double lumen = lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm);
+      models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
+                        lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
     }
-    if (owner >= 0 && best <= reach) obs[static_cast<std::size_t>(owner)].markers_px.push_back(m);
-    else ++unassigned;
+    const std::vector<MarkerAssignment> given = assign_markers(markers, models, params.marker_match_mm);
+    for (std::size_t b = 0; b < markers.size(); ++b) {
+      if (given[b].stent < 0) { ++unassigned; continue; }
+      StentObservation& o = obs[static_cast<std::size_t>(given[b].stent)];
+      o.markers_px.push_back(markers[b]);
+      o.marker_indices.push_back(given[b].marker);
+    }
+  } else {
+    assign_markers_by_hull(markers, 2.0 * ctx.marker_diameter_mm * ppm, obs, unassigned);
   }
   const auto t3 = std::chrono::steady_clock::now();
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   log::debug("detect_stents: wire map ", ms(t0, t1), " ms, separation ", ms(t1, t2), " ms, measures and markers ",
              ms(t2, t3), " ms");
-  if (unassigned > 0) log::debug("detect_stents: ", unassigned, " marker candidate(s) near no observed stent");
+  if (unassigned > 0) log::debug("detect_stents: ", unassigned, " marker candidate(s) rejected: near no expected marker of an observed stent");
+  for (const auto& o : obs)
+    if (o.markers_expected > 0)
+      log::debug("detect_stents: stent ", o.stent_index, ": ", o.markers_px.size(), " of ", o.markers_expected, " markers found");
   return obs;
 }
 

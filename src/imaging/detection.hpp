@@ -35,6 +35,11 @@ struct ExpectedStent {
   double diameter_mm = 0.0;    ///< unloaded (fully expanded) diameter
   double wire_length_mm = 0.0; ///< length of its wire path (for the "too little wire" check)
   int markers = 0;             ///< radio-opaque markers on it (own + on fenestration rims)
+  /// Where they are on the unloaded stent, mm, in its local frame (device.hpp: origin at the
+  /// barycenter, z' along the branch proximal -> distal, clock angles from x' towards y'):
+  /// its own markers, then each fenestration's, in device order. Empty when only the count
+  /// is known; then markers go to the stent whose hull holds them.
+  std::vector<Vec3> marker_positions_mm;
 };
 
 /// A device branch and the stents on it, proximal -> distal (device indices).
@@ -73,6 +78,13 @@ struct DetectionParams {
   double min_wire_fraction = 0.15;  ///< a stent needs this fraction of its expected wire pixels
   double end_band_fraction = 0.2;   ///< part of the stent's projected height used at each end
                                     ///< to measure d_p and d_d
+  /// A marker blob is assigned to an expected marker only within this distance (object mm)
+  /// of its predicted position. Prediction errors: the deployed height differs from the
+  /// unloaded one by ≲ 10 % (≤ 0.75 mm at a ring's end), the hull barycenter is ≲ 0.2 mm off
+  /// the ring's centre, weak perspective over the ring's depth ≲ 2 % of its radius
+  /// (0.3 mm); 1.5 mm covers their sum and stays below half the closest spacing of two
+  /// markers of one device (a 6 mm fenestration's 4 rim markers are 4.2 mm apart).
+  double marker_match_mm = 1.5;
 };
 
 /// Per-stent result. When `observed` is false, `reason` says why and the geometry is empty.
@@ -93,12 +105,21 @@ struct StentObservation {
   Vec2 distal_center_px = Vec2::Zero();
   std::vector<Vec2> wire_pixels_px;   ///< centres of its wire-map pixels
   std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it
+  /// For each of markers_px, the index of the expected marker it was matched to
+  /// (ExpectedStent::marker_positions_mm), or −1 when only the count was known.
+  std::vector<int> marker_indices;
+  int markers_expected = 0;           ///< markers the device puts on it (found: markers_px.size())
 };
 
 /// Finds every stent of the context in `view`. Returns one observation per expected stent,
 /// in device order. Throws evar::Error for input that cannot be processed at all (empty
 /// image, size different from the camera's detector, non-finite pixels, inconsistent
 /// context); a stent that cannot be found or separated gets observed = false and a reason.
+/// Markers: with expected positions, each observed stent's markers are projected with its
+/// detected 2D pose (barycenter, axis, apparent radii, tilt of the centerline) for the
+/// twist about its axis (and mirror/tilt sense) that best explains the blobs, every blob
+/// goes to the nearest predicted marker within marker_match_mm, one blob per marker, and
+/// blobs near no predicted marker are rejected as false positives.
 std::vector<StentObservation> detect_stents(const Image2D& view, const DetectionContext& context,
                                             const DetectionParams& params = {});
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -35,8 +36,10 @@ double annulus_median(const cv::Mat& dark, double cu, double cv_, double r_in, d
 
 }  // namespace
 
-std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected) {
+std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
+                                 int max_count) {
   std::vector<Vec2> out;
+  max_count = std::max(max_count, expected);
   if (expected <= 0 || map.roi_width == 0) return out;
   const cv::Rect roi(map.roi_u0, map.roi_v0, map.roi_width, map.roi_height);
   cv::Mat dark(roi.height, roi.width, CV_32F);
@@ -118,7 +121,7 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
   // accepted one is the same blob.
   std::vector<const Candidate*> peaks;
   for (const Candidate& c : cand) {
-    if (static_cast<int>(peaks.size()) >= expected || c.response < min_response) break;
+    if (static_cast<int>(peaks.size()) >= max_count || c.response < min_response) break;
     bool dup = false, paired = false;
     for (const Candidate* q : peaks) {
       const double d = std::hypot(q->u - c.u, q->v - c.v);
@@ -159,6 +162,131 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
       cvv = sv / sw;
     }
     out.emplace_back(cu + roi.x, cvv + roi.y);
+  }
+  return out;
+}
+
+std::vector<Vec2> predict_markers(const MarkerModel& m, double twist_rad, int hand, int tilt_sense) {
+  const Vec2 n(-m.axis_px.y(), m.axis_px.x());
+  const double st = m.sin_tilt, ct = std::sqrt(std::max(0.0, 1.0 - st * st));
+  const double scale = m.px_per_mm * m.deployed_radius_mm / m.radius_mm;
+  std::vector<Vec2> out;
+  out.reserve(m.local_mm.size());
+  for (const Vec3& q : m.local_mm) {
+    const double rho = std::hypot(q.x(), q.y()) * scale;
+    const double ang = hand * std::atan2(q.y(), q.x()) + twist_rad;
+    out.push_back(m.barycenter_px + rho * std::cos(ang) * n +
+                  (q.z() * m.px_per_mm * ct - tilt_sense * rho * st * std::sin(ang)) * m.axis_px);
+  }
+  return out;
+}
+
+namespace {
+
+// Least-squares 2D similarity x -> s·R·x + t taking `from` onto `to` (Umeyama), its
+// rotation, scale and shift clamped to the given bounds (the pose's error budget).
+std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vector<Vec2>& to, const std::vector<Vec2>& apply,
+                                 double max_shift_px) {
+  Vec2 mf = Vec2::Zero(), mt = Vec2::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) { mf += from[i]; mt += to[i]; }
+  mf /= static_cast<double>(from.size());
+  mt /= static_cast<double>(to.size());
+  double sxx = 0.0, sxy = 0.0, var = 0.0;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const Vec2 a = from[i] - mf, b = to[i] - mt;
+    sxx += a.dot(b);
+    sxy += a.x() * b.y() - a.y() * b.x();
+    var += a.squaredNorm();
+  }
+  const double angle = std::clamp(std::atan2(sxy, sxx), -5.0 * M_PI / 180.0, 5.0 * M_PI / 180.0);
+  const double scale = var > 0.0 ? std::clamp(std::hypot(sxx, sxy) / var, 0.9, 1.1) : 1.0;
+  Vec2 shift = mt - mf;
+  if (shift.norm() > max_shift_px) shift *= max_shift_px / shift.norm();
+  const double c = std::cos(angle), s = std::sin(angle);
+  std::vector<Vec2> out;
+  for (const Vec2& p : apply) {
+    const Vec2 a = p - mf;
+    out.push_back(mf + shift + scale * Vec2(c * a.x() - s * a.y(), s * a.x() + c * a.y()));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<MarkerAssignment> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
+                                             double match_mm) {
+  struct Pair {
+    double d;
+    int blob, model, marker;
+  };
+  std::vector<Pair> pairs;
+  std::vector<int> near;
+  auto nearest = [&](const Vec2& p, double* d) {
+    int best = -1;
+    *d = std::numeric_limits<double>::infinity();
+    for (int b : near) {
+      const double e = (blobs[static_cast<std::size_t>(b)] - p).norm();
+      if (e < *d) { *d = e; best = b; }
+    }
+    return best;
+  };
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    const MarkerModel& m = models[k];
+    if (m.local_mm.empty()) continue;
+    const double reach = match_mm * m.px_per_mm, loose = 2.0 * reach;
+    // Blobs that any pose could explain: within the stent's extent plus the reach.
+    const double extent = m.deployed_radius_mm * m.px_per_mm + 0.5 * m.height_mm * m.px_per_mm + loose;
+    near.clear();
+    for (std::size_t b = 0; b < blobs.size(); ++b)
+      if ((blobs[b] - m.barycenter_px).norm() <= extent) near.push_back(static_cast<int>(b));
+    if (near.empty()) continue;
+    auto cost = [&](double twist, int hand, int sense) {
+      double c = 0.0, d = 0.0;
+      for (const Vec2& p : predict_markers(m, twist, hand, sense)) {
+        nearest(p, &d);
+        c += std::min(d * d, loose * loose);
+      }
+      return c;
+    };
+    double best = std::numeric_limits<double>::infinity(), best_twist = 0.0;
+    int best_hand = 1, best_sense = 1;
+    const int senses = m.sin_tilt > 1e-6 ? 2 : 1;  // untilted: both senses are the same
+    for (int hand : {1, -1})
+      for (int si = 0; si < senses; ++si)
+        for (int deg = 0; deg < 360; ++deg) {
+          const double c = cost(deg * M_PI / 180.0, hand, si == 0 ? 1 : -1);
+          if (c < best) { best = c; best_twist = deg * M_PI / 180.0; best_hand = hand; best_sense = si == 0 ? 1 : -1; }
+        }
+    const double coarse = best_twist;
+    for (int step = -10; step <= 10; ++step) {
+      const double t = coarse + step * 0.1 * M_PI / 180.0, c = cost(t, best_hand, best_sense);
+      if (c < best) { best = c; best_twist = t; }
+    }
+    std::vector<Vec2> pred = predict_markers(m, best_twist, best_hand, best_sense);
+    std::vector<Vec2> from, to;
+    for (const Vec2& p : pred) {
+      double d = 0.0;
+      const int b = nearest(p, &d);
+      if (b >= 0 && d <= loose) { from.push_back(p); to.push_back(blobs[static_cast<std::size_t>(b)]); }
+    }
+    if (from.size() >= 3) pred = fit_similarity(from, to, pred, reach);
+    for (std::size_t j = 0; j < pred.size(); ++j)
+      for (int b : near) {
+        const double d = (blobs[static_cast<std::size_t>(b)] - pred[j]).norm();
+        if (d <= reach) pairs.push_back({d, b, static_cast<int>(k), static_cast<int>(j)});
+      }
+  }
+  // Nearest first, each blob and each expected marker once.
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<MarkerAssignment> out(blobs.size());
+  std::vector<std::vector<char>> taken(models.size());
+  for (std::size_t k = 0; k < models.size(); ++k) taken[k].assign(models[k].local_mm.size(), 0);
+  for (const Pair& p : pairs) {
+    MarkerAssignment& a = out[static_cast<std::size_t>(p.blob)];
+    char& t = taken[static_cast<std::size_t>(p.model)][static_cast<std::size_t>(p.marker)];
+    if (a.stent >= 0 || t) continue;
+    a = {models[static_cast<std::size_t>(p.model)].stent, p.marker};
+    t = 1;
   }
   return out;
 }

@@ -15,6 +15,49 @@ namespace evar::imaging {
 /// one, so that two markers nearly overlapping in projection keep a maximum each; its
 /// centre is the darkness-weighted centroid above the local background in a disk of 1.5 r,
 /// over the pixels nearer to it than to any other accepted maximum.
-std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected);
+/// `max_count` (≥ expected, default expected) lets more blobs through when their assignment
+/// to expected positions will reject the spurious ones; the response floor is still set by
+/// the `expected` strongest.
+std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
+                                 int max_count = -1);
+
+/// What is known of an observed stent to predict where its markers appear (pixels).
+struct MarkerModel {
+  int stent = -1;                     ///< device index
+  Vec2 barycenter_px = Vec2::Zero();
+  Vec2 axis_px = Vec2::UnitY();       ///< unit, proximal -> distal
+  double px_per_mm = 0.0;             ///< image scale at the stent
+  double sin_tilt = 0.0;              ///< |sine| of its axis' angle out of the image plane
+  double radius_mm = 0.0;             ///< unloaded graft radius (where the markers sit)
+  /// Graft radius as deployed: the unloaded one, or the lumen's where the lumen is narrower
+  /// (an oversized graft presses on the wall); markers sit at local radius ρ·this/radius_mm.
+  double deployed_radius_mm = 0.0;
+  double height_mm = 0.0;
+  std::vector<Vec3> local_mm;         ///< expected marker positions, stent local frame
+};
+
+/// Image positions of `m`'s markers for a twist `twist_rad` about its axis. Weak
+/// perspective at the stent: a marker at local (ρ cos θ, ρ sin θ, z) appears at
+///   b + ρ'·cos(hθ + φ)·n + (z·k·cos t − τ·ρ'·sin t·sin(hθ + φ))·a,
+/// with b, a the barycenter and axis, n = a turned +90°, k px/mm, ρ' = ρ·k·deployed/unloaded
+/// radius (not the apparent d_p/d_d: a Z-ring's silhouette between apices is narrower than
+/// its cylinder); h = ±1 the clock sense in the image (mirrored or not) and τ = ±1 the tilt
+/// sense, which one image does not tell apart.
+std::vector<Vec2> predict_markers(const MarkerModel& m, double twist_rad, int hand, int tilt_sense);
+
+/// The expected marker a blob was given to.
+struct MarkerAssignment {
+  int stent = -1;   ///< −1: near no predicted marker (a false positive)
+  int marker = -1;  ///< index into that stent's local_mm
+};
+
+/// One assignment per blob. Per stent, the twist and senses minimising Σ min(d², (2r)²) over
+/// its predicted markers (d: distance to the nearest blob, r = match_mm · px_per_mm) are
+/// found on a 1° grid then refined to 0.1°; with ≥ 3 blobs within 2r of their predictions,
+/// a 2D similarity (shift ≤ r, rotation ≤ 5°, scale within 10 %: the pose's own errors)
+/// fitted to them corrects the prediction; then (blob, marker) pairs within r are taken
+/// nearest first, each blob and each marker at most once.
+std::vector<MarkerAssignment> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
+                                             double match_mm);
 
 }  // namespace evar::imaging

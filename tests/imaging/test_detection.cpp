@@ -289,3 +289,90 @@ TEST(DetectStents, RejectsBadInputClearly) {
   bad.branches[0].stents = {1, 0};  // not proximal -> distal
   EXPECT_THROW(detect_stents(img, bad), Error);
 }
+
+namespace {
+// Marker at local (clock, axial) on the graft cylinder of `s`, drawn with the stent's own
+// twist `twist_rad`, projected like its wire (synthetic.hpp's frame: e3 the tilted axis,
+// e1 the in-plane normal, e2 = e3 × e1).
+Vec2 marker_px(const DrawnStent& s, double px_per_mm, const Vec3& local_mm, double twist_rad) {
+  const Vec3 e3(s.axis_px.x() * std::cos(s.tilt_rad), s.axis_px.y() * std::cos(s.tilt_rad), std::sin(s.tilt_rad));
+  const Vec3 e1(-s.axis_px.y(), s.axis_px.x(), 0.0);
+  const Vec3 e2 = e3.cross(e1);
+  const double rho = std::hypot(local_mm.x(), local_mm.y()), th = std::atan2(local_mm.y(), local_mm.x()) + twist_rad;
+  const Vec3 p = rho * (std::cos(th) * e1 + std::sin(th) * e2) + local_mm.z() * e3;
+  return s.center_px + px_per_mm * Vec2(p.x(), p.y());
+}
+Vec3 on_graft(double radius_mm, double clock_deg, double axial_mm) {
+  const double c = clock_deg * M_PI / 180.0;
+  return Vec3(radius_mm * std::cos(c), radius_mm * std::sin(c), axial_mm);
+}
+}  // namespace
+
+TEST(DetectStents, MarkersGoToTheirExpectedPositionsAndSpuriousBlobsAreRejected) {
+  const double spacing = 17.0;
+  Scene sc = tube_scene(3, spacing);
+  const double R = 0.5 * sc.stents[0].diameter_mm;
+  // Stent 0: one marker of its own and the 4 rim markers of a 6 mm fenestration (as
+  // device.cpp places them); stent 1: none; stent 2: two of its own. Each stent has its own
+  // twist, unknown to the detector.
+  std::vector<std::vector<Vec3>> local(3);
+  local[0].push_back(on_graft(R, 90.0, 5.0));
+  for (int j = 0; j < 4; ++j) {
+    const double w = 2.0 * M_PI * j / 4;
+    local[0].push_back(on_graft(R, 200.0 + 3.0 * std::sin(w) / R * 180.0 / M_PI, -1.0 - 3.0 * std::cos(w)));
+  }
+  local[2] = {on_graft(R, 30.0, -5.0), on_graft(R, 150.0, 4.0)};
+  const double twist[3] = {0.4, 0.0, 2.1};
+  for (int i = 0; i < 3; ++i)
+    for (const Vec3& q : local[static_cast<std::size_t>(i)])
+      sc.stents[static_cast<std::size_t>(i)].markers_px.push_back(
+          marker_px(sc.stents[static_cast<std::size_t>(i)], sc.px_per_mm, q, twist[i]));
+  DetectionContext ctx = tube_context(sc, spacing);
+  for (int i = 0; i < 3; ++i) ctx.stents[static_cast<std::size_t>(i)].marker_positions_mm = local[static_cast<std::size_t>(i)];
+  // Spurious blobs as dark as markers (drawn by the same renderer): at the centre of the
+  // marker-less stent 1, inside stent 0 half a ring radius off its axis, and beside stent 2
+  // outside its ring but inside the search band.
+  const std::vector<Vec2> spurious = {sc.stents[1].center_px, sc.stents[0].center_px + Vec2(0.5 * R * sc.px_per_mm, 3.0),
+                                      sc.stents[2].center_px + Vec2(1.2 * R * sc.px_per_mm, 0.0)};
+  Scene drawn = sc;
+  DrawnStent decoy;  // a ring-less carrier for the spurious disks
+  decoy.center_px = Vec2(-1000, -1000);
+  decoy.markers_px = spurious;
+  drawn.stents.push_back(decoy);
+  const auto obs = detect(render(drawn), ctx);
+  ASSERT_EQ(obs.size(), 3u);
+  int found = 0, expected_total = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(obs[i].observed) << obs[i].reason;
+    EXPECT_EQ(obs[i].markers_expected, static_cast<int>(local[i].size())) << "stent " << i;
+    ASSERT_EQ(obs[i].marker_indices.size(), obs[i].markers_px.size());
+    expected_total += static_cast<int>(local[i].size());
+    for (std::size_t k = 0; k < obs[i].markers_px.size(); ++k) {
+      const int j = obs[i].marker_indices[k];
+      ASSERT_GE(j, 0);
+      ASSERT_LT(j, static_cast<int>(local[i].size()));
+      // Given to the right expected marker, at its drawn centre: 0.75 px as in
+      // MarkersAreFoundToSubPixelAndGivenToTheirStent (quantisation, a strut in the window).
+      EXPECT_LT((obs[i].markers_px[k] - sc.stents[i].markers_px[static_cast<std::size_t>(j)]).norm(), 0.75)
+          << "stent " << i << " marker " << j;
+      ++found;
+      for (const Vec2& f : spurious) EXPECT_GT((obs[i].markers_px[k] - f).norm(), 3.0) << "spurious blob assigned";
+    }
+  }
+  // Every marker found (the issue asks ≥ 95 %), and none of the three decoys given to a stent.
+  EXPECT_EQ(found, expected_total);
+}
+
+TEST(DetectStents, RejectsMarkerPositionsThatDoNotMatchTheCount) {
+  const Scene sc = tube_scene(2, 17.0);
+  DetectionContext ctx = tube_context(sc, 17.0);
+  ctx.stents[0].markers = 2;
+  ctx.stents[0].marker_positions_mm = {Vec3(10, 0, 0)};
+  try {
+    detect_stents(render(sc), ctx);
+    FAIL() << "accepted 1 position for 2 markers";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stent 0 has 2 marker(s) but 1 expected marker position(s)"), std::string::npos)
+        << e.what();
+  }
+}
