@@ -1,6 +1,7 @@
 // Speed of detect_stents on a 1024 × 1024 view (target < 200 ms, docs/PERFORMANCE.md):
 // a straight main body of 8 Z-rings (28 mm, 15 mm high, 6 peaks, 2 mm gaps) and 4 markers,
-// at 5.5 px/mm (magnification 1.65, pitch 0.3 mm), with background variation and noise.
+// at 5.5 px/mm (magnification 1.65, pitch 0.3 mm), with background variation and noise;
+// the markers are given by position (assignment to expected markers included).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "core/log.hpp"
 #include "imaging/detection.hpp"
+#include "imaging/vesselness.hpp"
 
 using namespace evar;
 using namespace evar::imaging;
@@ -80,6 +82,8 @@ struct Fixture {
       e.height_mm = kH;
       e.diameter_mm = kD;
       e.markers = s % 2 == 0 ? 1 : 0;
+      // Where the fixture splats it: 0.3 R across the axis, 0.1 H along it (clock acos 0.3).
+      if (e.markers) e.marker_positions_mm = {Vec3(0.3 * R, R * std::sqrt(1.0 - 0.09), 0.1 * kH)};
       ctx.stents.push_back(e);
       ctx.branches[0].stents.push_back(s);
     }
@@ -99,5 +103,31 @@ void BM_DetectStents1024(benchmark::State& state) {
   state.counters["observed"] = observed;
 }
 BENCHMARK(BM_DetectStents1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+}  // namespace
+
+namespace {
+
+// The Frangi measure alone on the fixture's band ROI (213 × 1024 px, its 3 scales): the
+// separable implementation detection uses against ITK's filters (the reference).
+template <bool kItk>
+void BM_FrangiRoi213x1024(benchmark::State& state) {
+  static const Fixture f;
+  const int u0 = 405, w = 213, h = kSize;
+  std::vector<float> roi(static_cast<std::size_t>(w) * h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      roi[static_cast<std::size_t>(u + w * v)] = f.view.pixels[static_cast<std::size_t>(u0 + u + kSize * v)] / 30000.0f;
+  VesselnessParams p;
+  p.sigma_min_mm = 0.35 * kWireMm * kPpm * kPitch;
+  p.sigma_max_mm = 0.7 * kWireMm * kPpm * kPitch;
+  p.gamma = 0.04;
+  for (auto _ : state) {
+    auto out = kItk ? frangi_vesselness_itk(roi, w, h, kPitch, kPitch, p) : frangi_vesselness(roi, w, h, kPitch, kPitch, p);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_FrangiRoi213x1024<false>)->Name("BM_FrangiSeparableRoi213x1024")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_FrangiRoi213x1024<true>)->Name("BM_FrangiItkRoi213x1024")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace

@@ -156,9 +156,12 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   const std::vector<Vec2> markers =
       detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected);
   const double marker_clear_px = 0.5 * ctx.marker_diameter_mm * ppm + ctx.wire_diameter_mm * ppm + 1.0;
+  // Only the `expected` strongest blobs clear wire pixels: the extra ones let through for
+  // the assignment are mostly wire crossings, which are wire.
+  const std::size_t clearing = std::min(markers.size(), static_cast<std::size_t>(expected));
   auto on_marker = [&](const Vec2& p) {
-    for (const Vec2& m : markers)
-      if ((p - m).norm() <= marker_clear_px) return true;
+    for (std::size_t k = 0; k < clearing; ++k)
+      if ((p - markers[k]).norm() <= marker_clear_px) return true;
     return false;
   };
 

@@ -7,7 +7,7 @@
 
 namespace evar::imaging {
 
-/// Marker centres (pixels) inside the band of `map`, strongest first, at most `expected`.
+/// Marker centres (pixels) inside the band of `map`, strongest first, at most `max_count`.
 /// A marker is a local maximum of the scale-normalised Laplacian of Gaussian of the
 /// darkness (1 − normalised intensity) at sigmas r/√2 for radii r around the marker's
 /// apparent radius, whose Hessian is round (eigenvalue ratio ≥ 0.5: wires, apices and
