@@ -31,32 +31,36 @@ void run(const DetectOptions& opt) {
   const io::CaseSpec spec = io::load_case(opt.case_file);
   require(opt.view >= 0 && opt.view < static_cast<int>(spec.views.size()), opt.case_file, ": --view ", opt.view,
           " but the case has ", spec.views.size(), " view(s)");
-  require(spec.centerline_file.has_value(), opt.case_file,
-          ": detect needs the lumen centerline (key `centerline`) to separate the stents");
   const io::ViewSpec& view = spec.views[static_cast<std::size_t>(opt.view)];
   const std::string where = cat(opt.case_file, ": views[", opt.view, "]");
   const carm::Camera camera = carm::from_view(view, where);
-  const device::Device device = device::build_device(io::read_device(spec.device_file));
-  const Centerline centerline = io::read_centerline(*spec.centerline_file);
 
   Image2D image = io::read_image2d(view.image);
   // The detector size is known from the C-arm parameters; a bare projection matrix does
-  // not give it, and then the image's own size is taken.
+  // not give it, and then the image's own size is taken — checked against the matrix's
+  // principal point and, when given, its focal length against pitch and SID.
   int width = image.width, height = image.height;
   if (view.carm) {
     width = view.carm->width_px;
     height = view.carm->height_px;
   } else {
+    const std::string key = cat(where, ".projection_matrix (", view.image, ")");
+    imaging::check_principal_point(camera, image.width, image.height, key);
+    imaging::check_focal_length(camera, view.pixel_pitch_mm, view.source_to_detector_mm, key);
     log::info("detect: ", where, " gives no detector size (projection matrix only); using the image's ",
               image.width, " x ", image.height);
   }
+  require(spec.centerline_file.has_value(), opt.case_file,
+          ": detect needs the lumen centerline (key `centerline`) to separate the stents");
+  const device::Device device = device::build_device(io::read_device(spec.device_file));
+  const Centerline centerline = io::read_centerline(*spec.centerline_file);
   const std::optional<double> pitch =
       view.pixel_pitch_mm ? view.pixel_pitch_mm : (view.carm ? std::optional<double>(view.carm->pixel_pitch_mm)
                                                              : camera.pixel_pitch_mm());
   require(pitch.has_value(), where, ": detect needs the pixel pitch (pixel_pitch_mm or carm.pixel_pitch_mm)");
   image.spacing_mm = Vec2(*pitch, *pitch);
 
-  const imaging::DetectionContext ctx = imaging::build_detection_context(device, centerline, camera, width, height);
+  const imaging::DetectionContext ctx = imaging::build_detection_context(device, centerline, camera, width, height, where);
   const auto obs = imaging::detect_stents(image, ctx);
 
   std::filesystem::create_directories(opt.out_dir);

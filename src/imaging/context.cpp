@@ -1,17 +1,40 @@
 #include "imaging/context.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 
 namespace evar::imaging {
 
+void check_principal_point(const carm::Camera& camera, int width_px, int height_px, const std::string& where) {
+  const Vec2 c = camera.principal_point_px();
+  const Vec2 centre(0.5 * (width_px - 1), 0.5 * (height_px - 1));  // pixel centres run 0 .. size − 1
+  const Vec2 half(0.2 * width_px, 0.2 * height_px);
+  require(std::abs(c.x() - centre.x()) <= half.x() && std::abs(c.y() - centre.y()) <= half.y(), where,
+          ": the camera's principal point (", c.x(), ", ", c.y(), ") px is not in the central 40 % of the ", width_px,
+          " x ", height_px, " px image (u in [", centre.x() - half.x(), ", ", centre.x() + half.x(), "], v in [",
+          centre.y() - half.y(), ", ", centre.y() + half.y(), "]): the image does not match the projection matrix "
+          "(wrong size, cropped or resampled?)");
+}
+
+void check_focal_length(const carm::Camera& camera, std::optional<double> pixel_pitch_mm,
+                        std::optional<double> source_to_detector_mm, const std::string& where) {
+  if (!pixel_pitch_mm || !source_to_detector_mm) return;
+  const double f = camera.focal_length_px().x(), sid = f * *pixel_pitch_mm;
+  require(std::abs(sid - *source_to_detector_mm) <= 0.02 * *source_to_detector_mm, where, ": focal length ", f,
+          " px × pixel_pitch_mm ", *pixel_pitch_mm, " = ", sid, " mm, but source_to_detector_mm is ",
+          *source_to_detector_mm, " (expected equal within 2 %): the projection matrix is for another pixel grid");
+}
+
 DetectionContext build_detection_context(const device::Device& device, const Centerline& centerline,
-                                         const carm::Camera& camera, int width_px, int height_px) {
-  require(width_px > 0 && height_px > 0, "build_detection_context: expected a positive detector size, found ",
-          width_px, " x ", height_px);
-  require(!centerline.paths.empty(), "build_detection_context: the centerline has no path");
-  require(!device.stents.empty(), "build_detection_context: the device has no stent");
+                                         const carm::Camera& camera, int width_px, int height_px,
+                                         const std::string& where) {
+  require(width_px > 0 && height_px > 0, where, ": expected a positive detector size, found ", width_px, " x ",
+          height_px);
+  check_principal_point(camera, width_px, height_px, where);
+  require(!centerline.paths.empty(), where, ": the centerline has no path");
+  require(!device.stents.empty(), where, ": the device has no stent");
   DetectionContext ctx;
   ctx.image_width_px = width_px;
   ctx.image_height_px = height_px;
@@ -19,13 +42,13 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
 
   for (std::size_t p = 0; p < centerline.paths.size(); ++p) {
     const auto& pts = centerline.paths[p].points;
-    require(pts.size() >= 2, "build_detection_context: centerline path ", p, " has ", pts.size(),
+    require(pts.size() >= 2, where, ": centerline path ", p, " has ", pts.size(),
             " point(s), expected >= 2");
     ProjectedPath path;
     double arc = 0.0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const carm::ImagePoint ip = camera.project(pts[i]);
-      require(ip.depth_mm > 0.0, "build_detection_context: centerline path ", p, " point ", i,
+      require(ip.depth_mm > 0.0, where, ": centerline path ", p, " point ", i,
               " lies behind the X-ray source (depth ", ip.depth_mm, " mm)");
       if (i > 0) arc += (pts[i] - pts[i - 1]).norm();
       path.points_px.push_back(ip.pixel);
@@ -52,7 +75,7 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
     const auto& st = device.stents[i];
     const auto& spec = device.spec.stents[i];
     const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t b) { return branches[b].id == st.branch; });
-    require(it != order.end(), "build_detection_context: stent ", i, " is on unknown branch '", st.branch, "'");
+    require(it != order.end(), where, ": stent ", i, " is on unknown branch '", st.branch, "'");
     const std::size_t k = static_cast<std::size_t>(it - order.begin());
     const auto& br = branches[*it];
     const Vec3 dir = (br.end_mm - br.start_mm).normalized();

@@ -48,3 +48,12 @@ evar_cli_test(segment_seed_outside 2 "seed 1 at \\(-221\\.4, -173\\.6, 120\\) mm
               segment ${_aorta}/aorta.mha --seed=-221.4,-173.6,22.0 --seed=-221.4,-173.6,120 -o ${CMAKE_BINARY_DIR}/cli_out/x.vtp)
 evar_cli_test(segment_seed_malformed 2 "--seed\\[1\\]: expected a point x,y,z in mm"
               segment ${_aorta}/aorta.mha --seed=-221.4,-173.6,22.0 --seed=1,2 -o ${CMAKE_BINARY_DIR}/cli_out/x.vtp)
+# detect: a view given by a bare projection matrix has no detector size; an image of another
+# size is told by the matrix's principal point (the demo's 256² camera, a 16² image), and a
+# matrix for another pixel grid by focal length × pitch ≠ SID (1000 px × 0.3 mm ≠ 600 mm).
+evar_cli_test(detect_wrong_image_size 2
+              "views\\[0\\]\\.projection_matrix \\([^)]*view0\\.png\\): the camera's principal point \\(127\\.5, 127\\.5\\) px is not in the central 40 % of the 16 x 16 px image"
+              detect ${_cli}/case_detect_wrong_size.json -o ${CMAKE_BINARY_DIR}/cli_out/detect_wrong_size)
+evar_cli_test(detect_wrong_pitch 2
+              "views\\[0\\]\\.projection_matrix .*focal length 1000 px × pixel_pitch_mm 0\\.3 = 300 mm, but source_to_detector_mm is 600"
+              detect ${_cli}/case_detect_wrong_pitch.json -o ${CMAKE_BINARY_DIR}/cli_out/detect_wrong_pitch)

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "core/error.hpp"
+#include "carm/camera.hpp"
+#include "device/device.hpp"
+#include "imaging/context.hpp"
 #include "imaging/debug_image.hpp"
+#include "io/json_io.hpp"
 #include "imaging/detection.hpp"
 #include "imaging/measure.hpp"
 #include "synthetic.hpp"
@@ -278,7 +283,12 @@ TEST(DetectStents, RejectsBadInputClearly) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("detector is 400 x 500"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(detect_stents(Image2D{}, ctx), Error);
+  try {
+    detect_stents(Image2D{}, ctx);
+    FAIL() << "empty view accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a non-empty view, found 0 x 0"), std::string::npos) << e.what();
+  }
   Image2D flat = img;
   std::fill(flat.pixels.begin(), flat.pixels.end(), 1000.0f);
   EXPECT_THROW(detect_stents(flat, ctx), Error);
@@ -375,4 +385,56 @@ TEST(DetectStents, RejectsMarkerPositionsThatDoNotMatchTheCount) {
     EXPECT_NE(std::string(e.what()).find("stent 0 has 2 marker(s) but 1 expected marker position(s)"), std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+// A camera for a `size` × `size` detector: AP along +z, source 1000 mm before the
+// isocenter, fx = 1000 px, principal point (cx, cy).
+carm::Camera square_camera(double cx, double cy) {
+  Mat34 P;
+  P << 1000, 0, cx, 0, 0, 1000, cy, 0, 0, 0, 1, 1000;
+  return carm::Camera::from_matrix(P, "test camera");
+}
+// Runs `f`, which must throw evar::Error whose message contains `part`.
+template <class F>
+void expect_error_containing(F&& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing: " << part;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(DetectionContext, AnImageOfTheWrongSizeForABareProjectionMatrixIsTold) {
+  const carm::Camera cam = square_camera(511.5, 511.5);  // made for a 1024² detector
+  EXPECT_NO_THROW(check_principal_point(cam, 1024, 1024, "v"));
+  // Half the size: the principal point is at the image's corner (0.5 × size off).
+  expect_error_containing([&] { check_principal_point(cam, 512, 512, "case.json: views[0]"); },
+                          "case.json: views[0]: the camera's principal point (511.5, 511.5) px is not in the central "
+                          "40 % of the 512 x 512 px image");
+  // Twice the size: 0.25 × size off, outside the 0.2 allowed.
+  EXPECT_THROW(check_principal_point(cam, 2048, 2048, "v"), Error);
+  // A real detector offset (here 5 % of the width) passes.
+  EXPECT_NO_THROW(check_principal_point(square_camera(511.5 + 51.2, 511.5), 1024, 1024, "v"));
+  // build_detection_context applies the same check (it is given the image size when the view
+  // has no `carm` block).
+  const device::Device dev = device::build_device(io::read_device(std::string(EVAR_DATA_DIR) + "/devices/tube-26.json"));
+  Centerline cl;
+  cl.paths.push_back({{Vec3(0, -50, 0), Vec3(0, 50, 0)}, {13.0, 13.0}});
+  EXPECT_NO_THROW(build_detection_context(dev, cl, cam, 1024, 1024, "v"));
+  expect_error_containing([&] { build_detection_context(dev, cl, cam, 300, 1024, "case.json: views[1]"); },
+                          "case.json: views[1]: the camera's principal point (511.5, 511.5) px is not in the central "
+                          "40 % of the 300 x 1024 px image");
+}
+
+TEST(DetectionContext, AMatrixForAnotherPixelGridIsToldByPitchAndSid) {
+  const carm::Camera cam = square_camera(511.5, 511.5);  // fx = 1000 px
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, 300.0, "v"));   // 1000 px × 0.3 mm = 300 mm
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, 305.0, "v"));   // 1.6 %: within 2 %
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, std::nullopt, "v"));  // nothing to compare
+  // A 2×-binned image's pitch with the full-resolution matrix: 600 mm implied, 300 given.
+  expect_error_containing([&] { check_focal_length(cam, 0.6, 300.0, "views[0]"); },
+                          "views[0]: focal length 1000 px × pixel_pitch_mm 0.6 = 600 mm, but source_to_detector_mm is 300");
 }
