@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "core/error.hpp"
+#include "carm/camera.hpp"
+#include "device/device.hpp"
+#include "imaging/context.hpp"
 #include "imaging/debug_image.hpp"
+#include "io/json_io.hpp"
 #include "imaging/detection.hpp"
 #include "imaging/measure.hpp"
 #include "synthetic.hpp"
@@ -278,7 +283,12 @@ TEST(DetectStents, RejectsBadInputClearly) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("detector is 400 x 500"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(detect_stents(Image2D{}, ctx), Error);
+  try {
+    detect_stents(Image2D{}, ctx);
+    FAIL() << "empty view accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a non-empty view, found 0 x 0"), std::string::npos) << e.what();
+  }
   Image2D flat = img;
   std::fill(flat.pixels.begin(), flat.pixels.end(), 1000.0f);
   EXPECT_THROW(detect_stents(flat, ctx), Error);
@@ -288,4 +298,143 @@ TEST(DetectStents, RejectsBadInputClearly) {
   DetectionContext bad = ctx;
   bad.branches[0].stents = {1, 0};  // not proximal -> distal
   EXPECT_THROW(detect_stents(img, bad), Error);
+}
+
+namespace {
+// Marker at local (clock, axial) on the graft cylinder of `s`, drawn with the stent's own
+// twist `twist_rad`, projected like its wire (synthetic.hpp's frame: e3 the tilted axis,
+// e1 the in-plane normal, e2 = e3 × e1).
+Vec2 marker_px(const DrawnStent& s, double px_per_mm, const Vec3& local_mm, double twist_rad) {
+  const Vec3 e3(s.axis_px.x() * std::cos(s.tilt_rad), s.axis_px.y() * std::cos(s.tilt_rad), std::sin(s.tilt_rad));
+  const Vec3 e1(-s.axis_px.y(), s.axis_px.x(), 0.0);
+  const Vec3 e2 = e3.cross(e1);
+  const double rho = std::hypot(local_mm.x(), local_mm.y()), th = std::atan2(local_mm.y(), local_mm.x()) + twist_rad;
+  const Vec3 p = rho * (std::cos(th) * e1 + std::sin(th) * e2) + local_mm.z() * e3;
+  return s.center_px + px_per_mm * Vec2(p.x(), p.y());
+}
+Vec3 on_graft(double radius_mm, double clock_deg, double axial_mm) {
+  const double c = clock_deg * M_PI / 180.0;
+  return Vec3(radius_mm * std::cos(c), radius_mm * std::sin(c), axial_mm);
+}
+}  // namespace
+
+TEST(DetectStents, MarkersGoToTheirExpectedPositionsAndSpuriousBlobsAreRejected) {
+  const double spacing = 17.0;
+  Scene sc = tube_scene(3, spacing);
+  const double R = 0.5 * sc.stents[0].diameter_mm;
+  // Stent 0: one marker of its own and the 4 rim markers of a 6 mm fenestration (as
+  // device.cpp places them); stent 1: none; stent 2: two of its own. Each stent has its own
+  // twist, unknown to the detector.
+  std::vector<std::vector<Vec3>> local(3);
+  local[0].push_back(on_graft(R, 90.0, 5.0));
+  for (int j = 0; j < 4; ++j) {
+    const double w = 2.0 * M_PI * j / 4;
+    local[0].push_back(on_graft(R, 200.0 + 3.0 * std::sin(w) / R * 180.0 / M_PI, -1.0 - 3.0 * std::cos(w)));
+  }
+  local[2] = {on_graft(R, 30.0, -5.0), on_graft(R, 150.0, 4.0)};
+  const double twist[3] = {0.4, 0.0, 2.1};
+  for (int i = 0; i < 3; ++i)
+    for (const Vec3& q : local[static_cast<std::size_t>(i)])
+      sc.stents[static_cast<std::size_t>(i)].markers_px.push_back(
+          marker_px(sc.stents[static_cast<std::size_t>(i)], sc.px_per_mm, q, twist[i]));
+  DetectionContext ctx = tube_context(sc, spacing);
+  for (int i = 0; i < 3; ++i) ctx.stents[static_cast<std::size_t>(i)].marker_positions_mm = local[static_cast<std::size_t>(i)];
+  // Spurious blobs as dark as markers (drawn by the same renderer): at the centre of the
+  // marker-less stent 1, inside stent 0 half a ring radius off its axis, and beside stent 2
+  // outside its ring but inside the search band.
+  const std::vector<Vec2> spurious = {sc.stents[1].center_px, sc.stents[0].center_px + Vec2(0.5 * R * sc.px_per_mm, 3.0),
+                                      sc.stents[2].center_px + Vec2(1.2 * R * sc.px_per_mm, 0.0)};
+  Scene drawn = sc;
+  DrawnStent decoy;  // a ring-less carrier for the spurious disks
+  decoy.center_px = Vec2(-1000, -1000);
+  decoy.markers_px = spurious;
+  drawn.stents.push_back(decoy);
+  const auto obs = detect(render(drawn), ctx);
+  ASSERT_EQ(obs.size(), 3u);
+  int found = 0, expected_total = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(obs[i].observed) << obs[i].reason;
+    EXPECT_EQ(obs[i].markers_expected, static_cast<int>(local[i].size())) << "stent " << i;
+    ASSERT_EQ(obs[i].marker_indices.size(), obs[i].markers_px.size());
+    expected_total += static_cast<int>(local[i].size());
+    for (std::size_t k = 0; k < obs[i].markers_px.size(); ++k) {
+      const int j = obs[i].marker_indices[k];
+      ASSERT_GE(j, 0);
+      ASSERT_LT(j, static_cast<int>(local[i].size()));
+      // Given to the right expected marker, at its drawn centre: 0.75 px as in
+      // MarkersAreFoundToSubPixelAndGivenToTheirStent (quantisation, a strut in the window).
+      EXPECT_LT((obs[i].markers_px[k] - sc.stents[i].markers_px[static_cast<std::size_t>(j)]).norm(), 0.75)
+          << "stent " << i << " marker " << j;
+      ++found;
+      for (const Vec2& f : spurious) EXPECT_GT((obs[i].markers_px[k] - f).norm(), 3.0) << "spurious blob assigned";
+    }
+  }
+  // Every marker found (the issue asks ≥ 95 %), and none of the three decoys given to a stent.
+  EXPECT_EQ(found, expected_total);
+}
+
+TEST(DetectStents, RejectsMarkerPositionsThatDoNotMatchTheCount) {
+  const Scene sc = tube_scene(2, 17.0);
+  DetectionContext ctx = tube_context(sc, 17.0);
+  ctx.stents[0].markers = 2;
+  ctx.stents[0].marker_positions_mm = {Vec3(10, 0, 0)};
+  try {
+    detect_stents(render(sc), ctx);
+    FAIL() << "accepted 1 position for 2 markers";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stent 0 has 2 marker(s) but 1 expected marker position(s)"), std::string::npos)
+        << e.what();
+  }
+}
+
+namespace {
+// A camera for a `size` × `size` detector: AP along +z, source 1000 mm before the
+// isocenter, fx = 1000 px, principal point (cx, cy).
+carm::Camera square_camera(double cx, double cy) {
+  Mat34 P;
+  P << 1000, 0, cx, 0, 0, 1000, cy, 0, 0, 0, 1, 1000;
+  return carm::Camera::from_matrix(P, "test camera");
+}
+// Runs `f`, which must throw evar::Error whose message contains `part`.
+template <class F>
+void expect_error_containing(F&& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing: " << part;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(DetectionContext, AnImageOfTheWrongSizeForABareProjectionMatrixIsTold) {
+  const carm::Camera cam = square_camera(511.5, 511.5);  // made for a 1024² detector
+  EXPECT_NO_THROW(check_principal_point(cam, 1024, 1024, "v"));
+  // Half the size: the principal point is at the image's corner (0.5 × size off).
+  expect_error_containing([&] { check_principal_point(cam, 512, 512, "case.json: views[0]"); },
+                          "case.json: views[0]: the camera's principal point (511.5, 511.5) px is not in the central "
+                          "40 % of the 512 x 512 px image");
+  // Twice the size: 0.25 × size off, outside the 0.2 allowed.
+  EXPECT_THROW(check_principal_point(cam, 2048, 2048, "v"), Error);
+  // A real detector offset (here 5 % of the width) passes.
+  EXPECT_NO_THROW(check_principal_point(square_camera(511.5 + 51.2, 511.5), 1024, 1024, "v"));
+  // build_detection_context applies the same check (it is given the image size when the view
+  // has no `carm` block).
+  const device::Device dev = device::build_device(io::read_device(std::string(EVAR_DATA_DIR) + "/devices/tube-26.json"));
+  Centerline cl;
+  cl.paths.push_back({{Vec3(0, -50, 0), Vec3(0, 50, 0)}, {13.0, 13.0}});
+  EXPECT_NO_THROW(build_detection_context(dev, cl, cam, 1024, 1024, "v"));
+  expect_error_containing([&] { build_detection_context(dev, cl, cam, 300, 1024, "case.json: views[1]"); },
+                          "case.json: views[1]: the camera's principal point (511.5, 511.5) px is not in the central "
+                          "40 % of the 300 x 1024 px image");
+}
+
+TEST(DetectionContext, AMatrixForAnotherPixelGridIsToldByPitchAndSid) {
+  const carm::Camera cam = square_camera(511.5, 511.5);  // fx = 1000 px
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, 300.0, "v"));   // 1000 px × 0.3 mm = 300 mm
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, 305.0, "v"));   // 1.6 %: within 2 %
+  EXPECT_NO_THROW(check_focal_length(cam, 0.3, std::nullopt, "v"));  // nothing to compare
+  // A 2×-binned image's pitch with the full-resolution matrix: 600 mm implied, 300 given.
+  expect_error_containing([&] { check_focal_length(cam, 0.6, 300.0, "views[0]"); },
+                          "views[0]: focal length 1000 px × pixel_pitch_mm 0.6 = 600 mm, but source_to_detector_mm is 300");
 }
