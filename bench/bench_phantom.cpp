@@ -1,6 +1,8 @@
-// Phantom benchmarks: the lumen surface, and the fluoroscopy rendering of a 20-stent
-// device (bifurcated-28-20 at its placed poses in the bifurcated-20 anatomy, patient
-// background, 768² with 3×3 sub-rays, blur and noise).
+// Phantom benchmarks: a whole 20-stent case (bifurcated-20 seed 1: anatomy, lumen, fem
+// deployment of 20 stents in parallel, rendering; the issue's < 10 s), its deployment
+// alone, the lumen surface, and the fluoroscopy rendering of a 20-stent device
+// (bifurcated-28-20 at its placed poses in the bifurcated-20 anatomy, patient background,
+// 768² with 3×3 sub-rays, blur and noise). Run with --benchmark_repetitions=5 for medians.
 #include <benchmark/benchmark.h>
 
 #include "carm/carm_geometry.hpp"
@@ -8,8 +10,11 @@
 #include "phantom/anatomy.hpp"
 #include "phantom/background.hpp"
 #include "phantom/config.hpp"
+#include "phantom/deployment.hpp"
+#include "phantom/generate.hpp"
 #include "phantom/lumen_surface.hpp"
 #include "phantom/placement.hpp"
+#include "phantom/tree_domain.hpp"
 
 using namespace evar;
 using namespace evar::phantom;
@@ -17,6 +22,22 @@ using namespace evar::phantom;
 namespace {
 
 PhantomConfig bifurcated() { return load_config(preset_path(EVAR_DATA_DIR, "bifurcated-20"), "", 1); }
+
+void BM_GenerateCaseBifurcated20(benchmark::State& state) {
+  const PhantomConfig cfg = bifurcated();
+  for (auto _ : state) benchmark::DoNotOptimize(generate_case(cfg));
+}
+BENCHMARK(BM_GenerateCaseBifurcated20)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+void BM_Deploy20Stents(benchmark::State& state) {
+  const PhantomConfig cfg = bifurcated();
+  const device::Device dev = device::load_device(cfg.device);
+  const VesselTree tree = build_vessel_tree(cfg.anatomy);
+  const DevicePlacement pl = place_device(dev, tree, cfg.placement, cfg.seed);
+  const TreeDomain lumen(tree);
+  for (auto _ : state) benchmark::DoNotOptimize(deploy_stents(dev, pl, lumen));
+}
+BENCHMARK(BM_Deploy20Stents)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 void BM_LumenSurface(benchmark::State& state) {
   const VesselTree tree = build_vessel_tree(bifurcated().anatomy);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,10 +12,49 @@
 #include "device/beam_mesh.hpp"
 #include "fem/beam_model.hpp"
 #include "fem/deploy.hpp"
+#include "geometry/convex_polyhedron.hpp"
+#include "phantom/anatomy.hpp"
 
 namespace evar::phantom {
 
 namespace {
+
+// The lumen on one side of a septum plane: phi = smooth max(phi_lumen, n·x − d) with
+// blending width kSeptumBlend. A plain max (geometry::IntersectionDomain) has a crease
+// where the plane meets the wall, on which Newton stalls (the last gate stent near the
+// carina); the smooth max is C¹ and its Hessian, (1 − w) H_a + w H_b + (g_a − g_b)(g_a −
+// g_b)ᵀ / (2k), is exact and positive semi-definite where H_a is.
+class SeptumDomain final : public geometry::SignedDistanceDomain {
+public:
+  SeptumDomain(const geometry::SignedDistanceDomain& lumen, const geometry::HalfSpace& h)
+      : lumen_(lumen), n_(h.normal.normalized()), d_(h.offset_mm / h.normal.norm()) {}
+  double value(const Vec3& x) const override { return -smooth_min(-lumen_.value(x), d_ - n_.dot(x), kSeptumBlend); }
+  geometry::DistanceSample sample(const Vec3& x) const override {
+    geometry::DistanceSample a = lumen_.sample(x);
+    const double b = n_.dot(x) - d_;
+    const double diff = std::abs(a.phi_mm - b);
+    if (diff >= kSeptumBlend) {
+      if (b > a.phi_mm) return {b, n_, Mat3::Zero()};
+      return a;
+    }
+    // smooth max(a, b) = max − k h²/4 ... sign-mirrored smooth_min: the larger gets weight 1 − w.
+    const double h = (kSeptumBlend - diff) / kSeptumBlend, w = 0.5 * h;
+    const bool a_larger = a.phi_mm >= b;
+    const Vec3 g_large = a_larger ? a.gradient : n_, g_small = a_larger ? n_ : a.gradient;
+    const Vec3 dg = a.gradient - n_;
+    geometry::DistanceSample out;
+    out.phi_mm = std::max(a.phi_mm, b) + h * h * kSeptumBlend * 0.25;
+    out.gradient = (1.0 - w) * g_large + w * g_small;
+    out.hessian = (a_larger ? 1.0 - w : w) * a.hessian + dg * dg.transpose() / (2.0 * kSeptumBlend);
+    return out;
+  }
+
+private:
+  static constexpr double kSeptumBlend = 1.0;  // mm: rounds the septum–wall crease by ≤ k/4 = 0.25 mm
+  const geometry::SignedDistanceDomain& lumen_;
+  Vec3 n_;
+  double d_;
+};
 
 // One stent: its beam model at the true pose, crimped and released inside `lumen`.
 DeployedStent deploy_one(const device::Stent& s, const StentPose& pose, const fem::WireMaterial& material,
@@ -30,9 +70,22 @@ DeployedStent deploy_one(const device::Stent& s, const StentPose& pose, const fe
   // crimp_diameter_mm): the released equilibrium does not depend on how far it was
   // crimped, and a gentler crimp keeps the continuation short.
   options.crimp_diameter_mm = pose.crimp_diameter_mm;
+  // A leg beside the other is released into the lumen on its side of the septum.
+  std::optional<SeptumDomain> septum;
+  if (pose.septum) septum.emplace(lumen, *pose.septum);
   fem::DeployResult r;
   try {
-    r = fem::deploy(model, &lumen, options);
+    try {
+      r = fem::deploy(model, septum ? static_cast<const geometry::SignedDistanceDomain*>(&*septum) : &lumen, options);
+    } catch (const Error& e) {
+      if (!septum) throw;
+      // Where the septum meets the carina the release can stall (a ring squeezed into the
+      // wedge between plane and wall): deploy against the lumen alone, from the start.
+      log::warn("phantom: stent ", s.index, " (", s.branch, ") did not deploy beside the septum (", e.what(),
+                "); deployed against the lumen alone");
+      model = fem::BeamModel(mesh, pose.frame, material);
+      r = fem::deploy(model, &lumen, options);
+    }
   } catch (const Error& e) {
     throw Error(cat("phantom: deploying stent ", s.index, " (branch ", s.branch, "): ", e.what()));
   }

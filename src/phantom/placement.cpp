@@ -171,6 +171,19 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
 
   // Legs: offset from the main path as in the device frame, then into their iliac.
   std::vector<std::string> leg_ids;
+  std::vector<double> leg_apart_z;  // device z (of a stent's proximal end) down to which each leg lies beside the other
+  std::vector<double> leg_slide, leg_side;  // mm slid distally; +1 on the device's +x side
+  std::vector<RigidFrame> leg_divider;      // the main path's frame at each leg's start (flow divider)
+  struct SeptumSite {
+    std::size_t stent;   // index into out.stents
+    double side;         // +1: the leg on the device's +x side
+    Vec3 origin, x_axis; // the main path's frame at the flow divider
+    double room;         // side · p ≤ room keeps the crimped stent clear of the plane u = p
+  };
+  std::vector<SeptumSite> septa;
+  // mm: a stent starting below the bifurcation level still shares the carina's
+  // fillet region (2 mm) and the iliacs' first millimetres with the other leg.
+  constexpr double kBesideMargin = 15.0;
   for (const io::BranchSpec& b : device.spec.branches) {
     if (b.id == "main") continue;
     const Vec3 dir = (b.end_mm - b.start_mm).normalized();
@@ -181,13 +194,22 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
       if (s.branch == b.id) r_leg = std::max(r_leg, s.radius_mm);
     const int side = b.start_mm.x() >= 0.0 ? ipsi : 1 - ipsi;
     const double z_b = b.start_mm.z();
+    const Tube& iliac = tree.tubes.at(1 + side);
+    const std::vector<double> il_arc = arc_lengths(iliac.points_mm);
+    // The two legs of a bifurcated graft are sewn side by side below the flow divider down
+    // to the aortic bifurcation (where the iliacs part; their tubes start 15 mm above it):
+    // there each leg stent gets a septum (StentPose::septum), as stent–stent contact is
+    // not modelled and a leg released alone expands into the other.
+    const Vec3 bifurcation = point_at(iliac.points_mm, il_arc, 15.0);
+    std::size_t nearest = 0;
+    for (std::size_t i = 1; i < out.main.points_mm.size(); ++i)
+      if ((out.main.points_mm[i] - bifurcation).squaredNorm() < (out.main.points_mm[nearest] - bifurcation).squaredNorm())
+        nearest = i;
     std::vector<Vec3> pts;
     for (double z = z_b - 10.0; z <= z_b + 5.0; z += kStep) {
       const RigidFrame f = frame_at(out.main, main_arc, z - out.main.device_z0_mm);
       pts.push_back(f.origin + f.rotation.col(0) * b.start_mm.x() + f.rotation.col(1) * b.start_mm.y());
     }
-    const Tube& iliac = tree.tubes.at(1 + side);
-    const std::vector<double> il_arc = arc_lengths(iliac.points_mm);
     // The iliac beyond its overlap with the distal aorta (it starts 15 mm above the
     // bifurcation): from 25 mm along it.
     for (double s = 25.0; s <= il_arc.back(); s += kStep) pts.push_back(point_at(iliac.points_mm, il_arc, s));
@@ -211,6 +233,7 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
     double worst_excess = 0.0;
     int worst_stent = -1;
     bool fits = false;
+    double applied_slide = 0.0;
     for (double slide = 0.0; slide <= kMaxSlide && !fits; slide += kStep) {
       fits = true;
       for (const device::Stent& s : device.stents) {
@@ -235,6 +258,7 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
       }
       if (fits) {
         leg.device_z0_mm -= slide;
+        applied_slide = slide;
         if (slide > 0.0) log::debug("placement: leg \"", b.id, "\" slid ", slide, " mm distally so its crimped stents fit the lumen");
       }
     }
@@ -244,12 +268,19 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
             " mm distally along its iliac path; expected a lumen wide enough for the crimped leg");
     out.legs.push_back(std::move(leg));
     leg_ids.push_back(b.id);
+    // A stent shares the aorta with the other leg while its proximal end is above the
+    // bifurcation (device z of the stent, after the slide).
+    leg_apart_z.push_back(main_arc[nearest] + out.main.device_z0_mm - applied_slide);
+    leg_slide.push_back(applied_slide);
+    leg_divider.push_back(frame_at(out.main, main_arc, z_b - out.main.device_z0_mm));
+    leg_side.push_back(b.start_mm.x() >= 0.0 ? 1.0 : -1.0);
   }
 
   for (const device::Stent& s : device.stents) {
     const GraftPath* path = &out.main;
+    std::optional<std::size_t> leg_k;
     for (std::size_t k = 0; k < leg_ids.size(); ++k)
-      if (leg_ids[k] == s.branch) path = &out.legs[k];
+      if (leg_ids[k] == s.branch) path = &out.legs[k], leg_k = k;
     const std::vector<double> arc = path == &out.main ? main_arc : arc_lengths(path->points_mm);
     const double s_arc = s.frame.origin.z() - path->device_z0_mm;
     require(s_arc - 0.5 * s.height_mm >= 0.0 && s_arc + 0.5 * s.height_mm <= arc.back(), "placement: stent ", s.index,
@@ -265,7 +296,41 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
     if (cylinder_excess_mm(tree, pose.frame, 0.5 * (pose.crimp_diameter_mm + device.spec.wire.diameter_mm), s.height_mm) >
         -0.1)  // the 0.1 mm clearance of the leg fit above
       pose.crimp_diameter_mm = device.spec.launcher_diameter_mm;
+    if (leg_k && s.frame.origin.z() - 0.5 * s.height_mm <= leg_apart_z[*leg_k] + kBesideMargin) {
+      // Beside the other leg: the septum is the plane u = p of the main path's frame at the
+      // flow divider (u = device x from the main path; one plane for the whole carina, as
+      // the legs diverge from there), the leg kept on its side. fem::deploy releases from the crimp, which must lie inside the
+      // target: `room` is how far (towards the other leg) the plane may sit while clearing the
+      // crimped cylinder (+ 0.1 mm, as for the wall).
+      const RigidFrame& m = leg_divider[*leg_k];
+      const double side = leg_side[*leg_k];
+      const Vec3 towards_leg = side * m.rotation.col(0);
+      const Vec3 axis = pose.frame.rotation.col(2);
+      const double r_c = 0.5 * (pose.crimp_diameter_mm + device.spec.wire.diameter_mm) + 0.1;
+      const Vec3 radial = towards_leg - towards_leg.dot(axis) * axis;  // the cylinder's reach towards the septum
+      double room = std::numeric_limits<double>::infinity();
+      for (double end : {-0.5, 0.5})
+        room = std::min(room, towards_leg.dot(pose.frame.origin + end * s.height_mm * axis - m.origin) - r_c * radial.norm());
+      septa.push_back({out.stents.size(), side, m.origin, m.rotation.col(0), room});
+      log::debug("placement: stent ", s.index, " beside the other leg, septum room ", room, " mm");
+    }
     out.stents.push_back(pose);
+  }
+  // One septum position p for both legs (so that they cannot overlap): side · p ≤ room for
+  // every leg stent beside the other; p = 0 (the device's own x = 0 plane) if it allows.
+  double p_lo = -std::numeric_limits<double>::infinity(), p_hi = std::numeric_limits<double>::infinity();
+  for (const SeptumSite& q : septa) (q.side > 0.0 ? p_hi : p_lo) = q.side > 0.0 ? std::min(p_hi, q.room) : std::max(p_lo, -q.room);
+  const double p = p_lo <= p_hi ? std::clamp(0.0, p_lo, p_hi) : 0.5 * (p_lo + p_hi);
+  if (p != 0.0) log::debug("placement: septum at ", p, " mm from the main path (device x) so the crimped legs clear it");
+  for (const SeptumSite& q : septa) {
+    // Infeasible (legs crimped side by side wider than the lumen allows): each stent's own
+    // plane gives way, and the legs may overlap by the difference.
+    const double p_own = q.side > 0.0 ? std::min(p, q.room) : std::max(p, -q.room);
+    if (p_own != p)
+      log::warn("placement: stent ", q.stent, ": septum moved ", std::abs(p_own - p),
+                " mm towards the other leg to clear the crimped stent; the legs may overlap by as much");
+    const Vec3 n = -q.side * q.x_axis;  // allowed: side · (u − p_own) ≥ 0
+    out.stents[q.stent].septum = geometry::HalfSpace{n, -q.side * (q.x_axis.dot(q.origin) + p_own)};
   }
   return out;
 }

@@ -9,10 +9,12 @@
 // laterally in the device frame, follows the main path with that offset and then blends
 // into its iliac's path.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/types.hpp"
 #include "device/device.hpp"
+#include "geometry/convex_polyhedron.hpp"
 #include "phantom/anatomy.hpp"
 #include "phantom/config.hpp"
 
@@ -32,6 +34,10 @@ struct StentPose {
   double lumen_radius_mm = 0;  ///< max inscribed sphere radius of the lumen at the barycenter
   double twist_rad = 0.0;      ///< the random twist applied about z'
   double crimp_diameter_mm = 0;///< crimped before release: crimp_diameter_mm(), or the launcher's if that cylinder leaves the lumen
+  /// Leg stents beside the other leg (proximal end between the flow divider and the aortic
+  /// bifurcation): the septum between the two legs, a half-space (world, mm) this stent
+  /// must stay in while deployed (the fabric sewn between them; no stent–stent contact).
+  std::optional<geometry::HalfSpace> septum;
 };
 
 struct DevicePlacement {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -128,6 +129,40 @@ TEST_P(EveryCase, ProjectedBarycentersFallOnTheStentInTheImage) {
     EXPECT_TRUE(inside_hull(b, dark)) << "stent " << s.index << ": barycenter (" << b.transpose()
                                       << ") px outside the hull of its dark wire pixels";
   }
+}
+
+// The legs of a bifurcated graft lie side by side below the flow divider (sewn to one
+// another): no ring of one leg may pass through a ring of the other. Two point sets are
+// apart if some plane separates them; the gap max over unit d of (min_B d·p − max_A d·p)
+// is searched over 4000 directions (spacing ≈ 3.2°, so a ring of radius ≤ 10 mm may lose
+// ≤ 10 · sin 3.2° ≈ 0.56 mm to the sampling): the gap must exceed −0.6 mm. A leg that
+// cuts across the other (the fault this guards against) overlaps it by 3–5 mm.
+TEST_P(EveryCase, LegsLieSideBySide) {
+  const LoadedCase& c = loaded(GetParam());
+  std::vector<Vec3> dirs;
+  constexpr int kDirs = 4000;
+  for (int i = 0; i < kDirs; ++i) {  // Fibonacci sphere
+    const double z = 1.0 - (2.0 * i + 1.0) / kDirs, r = std::sqrt(1.0 - z * z), phi = i * M_PI * (3.0 - std::sqrt(5.0));
+    dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  int pairs = 0;
+  for (std::size_t a = 0; a < c.truth.stents.size(); ++a)
+    for (std::size_t b = a + 1; b < c.truth.stents.size(); ++b) {
+      const io::StentSpec &sa = c.device.stents[a], &sb = c.device.stents[b];
+      if (sa.branch == "main" || sb.branch == "main" || sa.branch == sb.branch) continue;
+      const io::TruthStent &ta = c.truth.stents[a], &tb = c.truth.stents[b];
+      if ((ta.barycenter_mm - tb.barycenter_mm).norm() > 0.5 * (sa.diameter_mm + sb.diameter_mm) + 5.0) continue;
+      ++pairs;
+      double gap = -std::numeric_limits<double>::infinity();
+      for (const Vec3& d : dirs) {
+        double hi_a = -std::numeric_limits<double>::infinity(), lo_b = std::numeric_limits<double>::infinity();
+        for (const Vec3& p : ta.points_mm) hi_a = std::max(hi_a, d.dot(p));
+        for (const Vec3& p : tb.points_mm) lo_b = std::min(lo_b, d.dot(p));
+        gap = std::max(gap, lo_b - hi_a);
+      }
+      EXPECT_GT(gap, -0.6) << "stents " << a << " (" << sa.branch << ") and " << b << " (" << sb.branch << ")";
+    }
+  RecordProperty("leg_pairs_checked", pairs);
 }
 
 INSTANTIATE_TEST_SUITE_P(PhantomCases, EveryCase, ::testing::ValuesIn(test::phantom_cases()), test::PhantomCaseName());
