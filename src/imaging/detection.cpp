@@ -205,13 +205,16 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
                         lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
     }
-    const std::vector<MarkerAssignment> given = assign_markers(markers, models, params.marker_match_mm);
-    for (std::size_t b = 0; b < markers.size(); ++b) {
-      if (given[b].stent < 0) { ++unassigned; continue; }
-      StentObservation& o = obs[static_cast<std::size_t>(given[b].stent)];
-      o.markers_px.push_back(markers[b]);
-      o.marker_indices.push_back(given[b].marker);
+    const std::vector<AssignedMarker> found =
+        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm);
+    std::vector<char> used(markers.size(), 0);
+    for (const AssignedMarker& a : found) {
+      StentObservation& o = obs[static_cast<std::size_t>(a.stent)];
+      o.markers_px.push_back(a.position_px);
+      o.marker_indices.push_back(a.marker);
+      used[static_cast<std::size_t>(a.blob)] = 1;
     }
+    unassigned = static_cast<int>(std::count(used.begin(), used.end(), 0));
   } else {
     assign_markers_by_hull(markers, 2.0 * ctx.marker_diameter_mm * ppm, obs, unassigned);
   }

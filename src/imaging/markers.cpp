@@ -213,14 +213,16 @@ std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vecto
 
 }  // namespace
 
-std::vector<MarkerAssignment> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
-                                             double match_mm) {
+std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
+                                           double match_mm,
+                                           double marker_diameter_px) {
   struct Pair {
     double d;
     int blob, model, marker;
   };
   std::vector<Pair> pairs;
   std::vector<int> near;
+  std::vector<std::vector<Vec2>> predicted(models.size());
   auto nearest = [&](const Vec2& p, double* d) {
     int best = -1;
     *d = std::numeric_limits<double>::infinity();
@@ -275,18 +277,41 @@ std::vector<MarkerAssignment> assign_markers(const std::vector<Vec2>& blobs, con
         const double d = (blobs[static_cast<std::size_t>(b)] - pred[j]).norm();
         if (d <= reach) pairs.push_back({d, b, static_cast<int>(k), static_cast<int>(j)});
       }
+    predicted[k] = std::move(pred);
   }
   // Nearest first, each blob and each expected marker once.
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
-  std::vector<MarkerAssignment> out(blobs.size());
+  std::vector<int> owner_model(blobs.size(), -1), owner_marker(blobs.size(), -1);
   std::vector<std::vector<char>> taken(models.size());
   for (std::size_t k = 0; k < models.size(); ++k) taken[k].assign(models[k].local_mm.size(), 0);
   for (const Pair& p : pairs) {
-    MarkerAssignment& a = out[static_cast<std::size_t>(p.blob)];
     char& t = taken[static_cast<std::size_t>(p.model)][static_cast<std::size_t>(p.marker)];
-    if (a.stent >= 0 || t) continue;
-    a = {models[static_cast<std::size_t>(p.model)].stent, p.marker};
+    if (owner_model[static_cast<std::size_t>(p.blob)] >= 0 || t) continue;
+    owner_model[static_cast<std::size_t>(p.blob)] = p.model;
+    owner_marker[static_cast<std::size_t>(p.blob)] = p.marker;
     t = 1;
+  }
+  std::vector<AssignedMarker> out;
+  for (std::size_t b = 0; b < blobs.size(); ++b)
+    if (owner_model[b] >= 0)
+      out.push_back({models[static_cast<std::size_t>(owner_model[b])].stent, owner_marker[b], blobs[b], static_cast<int>(b)});
+  // Two markers of one stent predicted closer than a marker diameter overlap into one blob
+  // (a fenestration seen edge-on): the one left without a blob shares its neighbour's, and
+  // both are placed at the blob's centroid ± half their predicted separation (the
+  // prediction's own error is common to both; the centroid of two equal overlapping disks
+  // is their midpoint). Gold markers are always seen, so a marker with no blob of its own
+  // next to such a neighbour is in that blob.
+  for (const Pair& p : pairs) {
+    const std::size_t k = static_cast<std::size_t>(p.model), j = static_cast<std::size_t>(p.marker);
+    if (taken[k][j] || owner_model[static_cast<std::size_t>(p.blob)] != p.model) continue;
+    const std::size_t i = static_cast<std::size_t>(owner_marker[static_cast<std::size_t>(p.blob)]);
+    const Vec2 half = 0.5 * (predicted[k][j] - predicted[k][i]);
+    if (2.0 * half.norm() >= marker_diameter_px) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const AssignedMarker& a) { return a.blob == p.blob; });
+    if (it == out.end() || it->position_px != blobs[static_cast<std::size_t>(p.blob)]) continue;  // shared already
+    it->position_px = blobs[static_cast<std::size_t>(p.blob)] - half;
+    out.push_back({models[k].stent, static_cast<int>(j), blobs[static_cast<std::size_t>(p.blob)] + half, p.blob});
+    taken[k][j] = 1;
   }
   return out;
 }

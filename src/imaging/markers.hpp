@@ -45,19 +45,25 @@ struct MarkerModel {
 /// sense, which one image does not tell apart.
 std::vector<Vec2> predict_markers(const MarkerModel& m, double twist_rad, int hand, int tilt_sense);
 
-/// The expected marker a blob was given to.
-struct MarkerAssignment {
-  int stent = -1;   ///< −1: near no predicted marker (a false positive)
+/// A found marker: the expected one it is and where it was seen.
+struct AssignedMarker {
+  int stent = -1;   ///< device index
   int marker = -1;  ///< index into that stent's local_mm
+  Vec2 position_px = Vec2::Zero();
+  int blob = -1;    ///< index of the blob it came from
 };
 
-/// One assignment per blob. Per stent, the twist and senses minimising Σ min(d², (2r)²) over
+/// Found markers; blobs that none references are near no predicted marker (false
+/// positives). Per stent, the twist and senses minimising Σ min(d², (2r)²) over
 /// its predicted markers (d: distance to the nearest blob, r = match_mm · px_per_mm) are
 /// found on a 1° grid then refined to 0.1°; with ≥ 3 blobs within 2r of their predictions,
 /// a 2D similarity (shift ≤ r, rotation ≤ 5°, scale within 10 %: the pose's own errors)
 /// fitted to them corrects the prediction; then (blob, marker) pairs within r are taken
-/// nearest first, each blob and each marker at most once.
-std::vector<MarkerAssignment> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
-                                             double match_mm);
+/// nearest first, each blob and each marker at most once. Then a marker left without a blob
+/// shares its neighbour's when the two are predicted closer than `marker_diameter_px` (they
+/// overlap into one blob): both go to the blob's centroid ± half their predicted separation.
+std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
+                                           double match_mm,
+                                           double marker_diameter_px);
 
 }  // namespace evar::imaging

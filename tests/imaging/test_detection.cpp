@@ -438,3 +438,29 @@ TEST(DetectionContext, AMatrixForAnotherPixelGridIsToldByPitchAndSid) {
   expect_error_containing([&] { check_focal_length(cam, 0.6, 300.0, "views[0]"); },
                           "views[0]: focal length 1000 px × pixel_pitch_mm 0.6 = 600 mm, but source_to_detector_mm is 300");
 }
+
+TEST(DetectStents, TwoMarkersOverlappingInProjectionAreBothFound) {
+  // A fenestration rim seen edge-on: markers at clock 89° and 91° on a 20 mm graft are
+  // 0.35 mm = 1.75 px apart across the axis, 0.7 marker radii: one blob (the drawn disks
+  // take the darker of the two, so the blob holds their union, 1.44 × one disk's area).
+  // Two more markers fix the stent's twist.
+  const double spacing = 17.0;
+  Scene sc = tube_scene(2, spacing);
+  const double R = 0.5 * sc.stents[0].diameter_mm;
+  const std::vector<Vec3> local = {on_graft(R, 89.0, -2.0), on_graft(R, 91.0, -2.0), on_graft(R, 200.0, 5.0),
+                                   on_graft(R, 300.0, -4.0)};
+  for (const Vec3& q : local) sc.stents[0].markers_px.push_back(marker_px(sc.stents[0], sc.px_per_mm, q, 0.0));
+  ASSERT_LT((sc.stents[0].markers_px[0] - sc.stents[0].markers_px[1]).norm(), sc.marker_radius_px);
+  DetectionContext ctx = tube_context(sc, spacing);
+  ctx.stents[0].marker_positions_mm = local;
+  const auto obs = detect(render(sc), ctx);
+  ASSERT_TRUE(obs[0].observed) << obs[0].reason;
+  ASSERT_EQ(obs[0].markers_px.size(), local.size());
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const int j = obs[0].marker_indices[k];
+    // Within the 1 px: the merged blob's centroid is their midpoint (equal disks)
+    // and the predicted half-separation is exact in this orthographic view up to the fitted
+    // twist (0.1° steps: 0.02 px at this radius).
+    EXPECT_LT((obs[0].markers_px[k] - sc.stents[0].markers_px[static_cast<std::size_t>(j)]).norm(), 1.0) << "marker " << j;
+  }
+}
