@@ -71,6 +71,8 @@ void run(const DetectOptions& opt) {
   for (const auto& o : obs) {
     observed += o.observed;
     if (!o.observed) log::info("stent ", o.stent_index, ": not observed: ", o.reason);
+    else if (o.markers_expected > 0)
+      log::info("stent ", o.stent_index, ": ", o.markers_px.size(), " of ", o.markers_expected, " markers found");
   }
   std::cout << observed << " of " << obs.size() << " stents observed; wrote " << stem << ".json and " << stem
             << ".png\n";

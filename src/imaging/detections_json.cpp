@@ -43,8 +43,10 @@ void write_detections_json(const std::string& path, const std::string& image, in
       s["distal_center_px"] = vec(o.distal_center_px);
       s["hull_px"] = vecs(o.hull_px);
       s["markers_px"] = vecs(o.markers_px);
+      s["marker_indices"] = o.marker_indices;  // expected marker of each, −1 if only counted
       s["wire_pixel_count"] = o.wire_pixels_px.size();
     }
+    s["markers_expected"] = o.markers_expected;
     stents.push_back(std::move(s));
   }
   j["stents"] = std::move(stents);

@@ -8,7 +8,11 @@
 //                   "proximal_diameter_px": d, "distal_diameter_px": d,
 //                   "proximal_center_px": [u, v], "distal_center_px": [u, v],
 //                   "hull_px": [[u, v], ...], "markers_px": [[u, v], ...],
-//                   "wire_pixel_count": n } ] }
+//                   "marker_indices": [j, ...], "wire_pixel_count": n,
+//                   "markers_expected": m } ] }
+// marker_indices[k]: the device marker (own markers, then each fenestration's) that
+// markers_px[k] is, −1 when the context gave only the count; markers_expected: how many the
+// device puts on the stent (written for every stent, observed or not).
 #include <string>
 #include <vector>
 
