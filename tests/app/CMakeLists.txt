@@ -57,3 +57,6 @@ evar_cli_test(detect_wrong_image_size 2
 evar_cli_test(detect_wrong_pitch 2
               "views\\[0\\]\\.projection_matrix .*focal length 1000 px × pixel_pitch_mm 0\\.3 = 300 mm, but source_to_detector_mm is 600"
               detect ${_cli}/case_detect_wrong_pitch.json -o ${CMAKE_BINARY_DIR}/cli_out/detect_wrong_pitch)
+# detect: an empty image file is an error naming it (io), before anything is detected.
+evar_cli_test(detect_empty_image 2 "view_empty\\.png: not a readable"
+              detect ${_cli}/case_detect_empty_image.json -o ${CMAKE_BINARY_DIR}/cli_out/detect_empty)
