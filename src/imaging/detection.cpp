@@ -201,7 +201,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       if (!o.observed || st.marker_positions_mm.empty()) continue;
       const StentRegion& r = regions[static_cast<std::size_t>(o.stent_index)];
       const double radius = 0.5 * st.diameter_mm;
-      const double lumen = lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm);
+      const double lumen = r.path >= 0 ? lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm) : 0.0;
       models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
                         lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
     }
