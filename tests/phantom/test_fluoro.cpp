@@ -85,6 +85,29 @@ TEST(Fluoro, GoldMarkerAndBallChord) {
   EXPECT_NEAR(L.at(128, 128), mu::kGold * 1.0, 1e-4);  // float storage
 }
 
+TEST(Fluoro, RoundedCylinderIsClippedByItsEllipsoid) {
+  // A vertebral-body barrel: elliptic cylinder (semi-axes 10, 8; half height 6 mm) clipped
+  // by the ellipsoid of semi-axes (1.25·10, 1.25·8, 1.3·6). Seen along y: through the
+  // middle the cylinder's 2·8 mm (the ellipsoid is wider there); near the end plate, at
+  // height z, the ellipsoid's 2·1.25·8·√(1 − (z / 7.8)²), shorter than the cylinder's.
+  FluoroScene scene;
+  SolidObject barrel;
+  barrel.semi_axes_mm = Vec3(10, 8, 6);
+  barrel.cylinder = true;
+  barrel.rounding = Vec3(1.25, 1.25, 1.3);
+  barrel.excess_mu_per_mm = 1.0;  // the line integral reads as the chord in mm
+  scene.background.push_back(barrel);
+  const Image2D L = line_integrals(scene, ap_camera(), kSize, kSize, 1);
+  EXPECT_NEAR(L.at(128, 128), 16.0, 1e-4);  // float storage
+  // Row 128 + 27: the ray meets the isocenter plane at |z| = 27·pitch·SOD/SID = 5.44 mm.
+  const double z = 27 * kPitch * kSod / kSid;
+  const double expected = 2.0 * 1.25 * 8.0 * std::sqrt(1.0 - std::pow(z / 7.8, 2));
+  ASSERT_LT(expected, 16.0);  // the rounding is what limits this chord
+  // The ray is tilted by z/SOD: across the barrel's ±8 mm depth its height changes by
+  // 8·z/SOD = 0.08 mm, and the chord's slope there is |d chord/dz| ≈ 2.5 (at z = 5.4).
+  EXPECT_NEAR(L.at(128, 128 + 27), expected, 2.5 * 8.0 * z / kSod + 1e-3);
+}
+
 TEST(Fluoro, FabricShellChordIsTheAnnulus) {
   // A thin shell seen side-on: at the centre two walls (2·t), tangent to the inner wall
   // 2√(Ro² − Ri²).
