@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "imaging/line_filter.hpp"
 #include "imaging/markers.hpp"
 #include "imaging/measure.hpp"
 #include "imaging/separation.hpp"
@@ -137,7 +138,22 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   const auto t0 = std::chrono::steady_clock::now();
   validate(view, ctx);
   const double ppm = typical_px_per_mm(ctx);
-  const WireMap map = compute_wire_map(view, ctx, params, ppm);
+  WireMap map = compute_wire_map(view, ctx, params, ppm);
+  // Straight runs that cannot be a strut (vertebral end plates, edges) are not stent wire.
+  {
+    double max_strut_mm = 0.0, min_diameter_mm = std::numeric_limits<double>::infinity(), max_ppm = 0.0;
+    for (const auto& st : ctx.stents) {
+      max_strut_mm = std::max(max_strut_mm, std::hypot(st.height_mm, st.diameter_mm));
+      min_diameter_mm = std::min(min_diameter_mm, st.diameter_mm);
+    }
+    for (const auto& path : ctx.paths) max_ppm = std::max(max_ppm, *std::max_element(path.px_per_mm.begin(), path.px_per_mm.end()));
+    LineLimits limits;
+    limits.any_direction_px = max_strut_mm * max_ppm;
+    // A wire runs across the axis only at an apex or a sinusoid crest: ~2 mm within 2 px.
+    limits.across_axis_px = std::min(4.0, 0.3 * min_diameter_mm) * ppm;
+    limits.min_area_px = params.min_component_mm * ppm * std::max(1.0, ctx.wire_diameter_mm * ppm);
+    remove_long_lines(map, ctx.paths, limits);
+  }
   const auto t1 = std::chrono::steady_clock::now();
   const std::vector<StentRegion> regions = separate_stents(map, ctx, params);
   const auto t2 = std::chrono::steady_clock::now();
@@ -190,6 +206,14 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     }
     measure_stent(o.wire_pixels_px, weights, r.axis_prior_px, ctx.wire_diameter_mm * r.px_per_mm,
                   params.end_band_fraction, r.sin_tilt, o);
+    // Never a silent wrong answer: a geometry the device cannot have is reported instead.
+    const std::string inconsistent =
+        check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm);
+    if (!inconsistent.empty()) {
+      o = StentObservation{};
+      o.stent_index = static_cast<int>(i);
+      o.reason = inconsistent;
+    }
   }
 
   int unassigned = 0;

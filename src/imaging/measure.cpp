@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -171,6 +173,28 @@ void measure_stent(const std::vector<Vec2>& pixels, const std::vector<double>& w
     (distal ? obs.distal_center_px : obs.proximal_center_px) =
         b + a * (distal ? th - 0.5 * band : tl + 0.5 * band) + nb * (0.5 * (lo + hi));
   }
+}
+
+
+std::string check_against_device(const StentObservation& obs, const ExpectedStent& expected, double px_per_mm,
+                                 double sin_tilt, double wire_px) {
+  const double d_px = expected.diameter_mm * px_per_mm;
+  const double hi = 1.1 * d_px + wire_px, lo = 0.6 * d_px;
+  for (const bool distal : {false, true}) {
+    const double d = distal ? obs.distal_diameter_px : obs.proximal_diameter_px;
+    if (d > hi || d < lo)
+      return cat("its measured ", distal ? "distal" : "proximal", " diameter (", std::lround(d),
+                 " px) is not that of the device's stent (", std::lround(lo), "..", std::lround(hi),
+                 " px expected): the wires found are not all its own");
+  }
+  const double cos_tilt = std::sqrt(std::max(0.0, 1.0 - sin_tilt * sin_tilt));
+  const double strut_mm = std::hypot(expected.height_mm, M_PI * expected.diameter_mm / 8.0);
+  const double max_len = (strut_mm * cos_tilt + expected.diameter_mm * sin_tilt) * px_per_mm * 1.1 + 2.0 * wire_px;
+  const auto [a, b] = extent(obs.hull_px, obs.barycenter_px, obs.axis_direction_px);
+  if (b - a > max_len)
+    return cat("its wires found span ", std::lround(b - a), " px along its axis, more than the device's stent can (",
+               std::lround(max_len), " px): they include another stent's");
+  return "";
 }
 
 }  // namespace evar::imaging

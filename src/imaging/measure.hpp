@@ -1,6 +1,7 @@
 #pragma once
 // Internal: per-stent measurements from its wire pixels — convex hull, hull area centroid,
 // projected axis, apparent proximal/distal diameters.
+#include <string>
 #include <vector>
 
 #include "core/types.hpp"
@@ -48,5 +49,18 @@ void measure_stent(const std::vector<Vec2>& pixels, const std::vector<double>& w
 /// coordinate across the axis. Used for the truth's projected wire (centerline points).
 double end_width(const std::vector<Vec2>& points, const Vec2& axis, double end_band_fraction, bool distal,
                  double sin_tilt = 0.0);
+
+
+/// What the device allows of an observed stent's measured geometry; "" if `obs` is
+/// consistent with `expected`, else why not (the wrong wires were given to it, or some of its
+/// own are missing). Apparent diameters (wire centre to wire centre): at most 1.1 × the
+/// unloaded diameter × `px_per_mm` + one wire width (a deployed stent is not wider than
+/// unloaded; ±2 % of perspective across its own depth) and at least 0.6 × it (oversizing is
+/// 10–30 %: a ring squeezed to 60 % is not deployed). Hull extent along the axis: at most
+/// (strut · cos α + D · sin α) × `px_per_mm` × 1.1 + two wire widths, α the tilt
+/// (`sin_tilt`), strut = sqrt(h² + (πD/8)²), the longest a Z strut of a ring with ≥ 4 peaks
+/// can be — the height a radially compressed ring grows to.
+std::string check_against_device(const StentObservation& obs, const ExpectedStent& expected, double px_per_mm,
+                                 double sin_tilt, double wire_px);
 
 }  // namespace evar::imaging

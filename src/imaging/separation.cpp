@@ -29,7 +29,8 @@ constexpr float kFar = std::numeric_limits<float>::infinity();
 // in-plane centerline they coincide with the foot point.
 void parameterise(const WireMap& map, const ProjectedPath& path, const std::vector<int>& pixels,
                   double default_radius_mm, std::vector<float>& s_lo, std::vector<float>& s_hi,
-                  std::vector<float>& dist_px) {
+                  std::vector<float>& dist_px, std::vector<float>* lateral_px = nullptr) {
+  if (lateral_px) lateral_px->assign(pixels.size(), 0.0f);
   s_lo.assign(pixels.size(), 0.0f);
   s_hi.assign(pixels.size(), 0.0f);
   dist_px.assign(pixels.size(), kFar);
@@ -94,6 +95,11 @@ void parameterise(const WireMap& map, const ProjectedPath& path, const std::vect
                               : std::min(default_radius_mm, path.radius_mm[i] + best_t * (path.radius_mm[i + 1] - path.radius_mm[i]));
     const double c = std::min(1.0, best / (radius * ppm));
     const double half = radius * std::sqrt(1.0 - c * c) * tan_a;
+    if (lateral_px) {
+      const Vec2 d = pts[i + 1] - pts[i];
+      const Vec2 r = p - pts[i];
+      (*lateral_px)[k] = static_cast<float>(d.x() * r.y() - d.y() * r.x() >= 0.0 ? best : -best);
+    }
     s_lo[k] = static_cast<float>(best_s - half);
     s_hi[k] = static_cast<float>(best_s + half);
     dist_px[k] = static_cast<float>(best);
@@ -138,17 +144,125 @@ Profile smoothed(const Profile& prof) {
   return out;
 }
 
+// The device does not follow the lumen centerline: it takes a straighter route through the
+// sac, and the legs sit beside each other. Each projected line is moved, point by point,
+// across itself onto the middle of the wire seen around it — the
+// the middle of the lateral extent of the wire pixels within ±kRecentreWindowMm of arc
+// length (a ring's projection is symmetric about its axis) — smoothed along the line, capped by the lumen radius, kept where no wire is
+// (nearest offset). The 3D arc lengths and scales stay: the offset is across the line.
+constexpr double kRecentreWindowMm = 8.0;
+
+// `use[k]`: pixel k is near this line and no other line is clearly nearer (below a fork,
+// the other leg's wire must not pull the line towards it).
+void recentre_path(const WireMap& map, ProjectedPath& path, const std::vector<int>& pixels, double radius_mm,
+                   const std::vector<char>& use) {
+  std::vector<float> lo, hi, dist, lat;
+  parameterise(map, path, pixels, radius_mm, lo, hi, dist, &lat);
+  std::vector<std::pair<float, float>> by_s;  // (foot arc length, signed offset px)
+  for (std::size_t k = 0; k < pixels.size(); ++k)
+    if (use[k]) by_s.emplace_back(0.5f * (lo[k] + hi[k]), lat[k]);
+  std::sort(by_s.begin(), by_s.end());
+  const std::size_t n = path.points_px.size();
+  std::vector<double> offset(n, std::numeric_limits<double>::quiet_NaN());
+  // Windows holding less than half the median wire of the non-empty ones see a ring's end
+  // or stray pixels only, whose lateral extent is not the ring's: they take a neighbour's.
+  std::vector<std::pair<std::ptrdiff_t, std::ptrdiff_t>> ranges(n);
+  std::vector<std::ptrdiff_t> counts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto a = std::lower_bound(by_s.begin(), by_s.end(), std::pair{static_cast<float>(path.arc_mm[i] - kRecentreWindowMm), -kFar});
+    const auto b = std::upper_bound(by_s.begin(), by_s.end(), std::pair{static_cast<float>(path.arc_mm[i] + kRecentreWindowMm), kFar});
+    ranges[i] = {a - by_s.begin(), b - by_s.begin()};
+    if (b > a) counts.push_back(b - a);
+  }
+  if (counts.empty()) return;
+  std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+  const double min_count = std::max(20.0, 0.5 * static_cast<double>(counts[counts.size() / 2]));
+  std::vector<float> window;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto a = by_s.begin() + ranges[i].first, b = by_s.begin() + ranges[i].second;
+    if (b - a < min_count) continue;
+    window.clear();
+    for (auto it = a; it != b; ++it) window.push_back(it->second);
+    // Middle of the lateral extent (5th and 95th percentiles: a ring's side wires are its
+    // densest part, its lateral profile bimodal, so a median would fall in the sparse middle).
+    const std::size_t k05 = window.size() / 20, k95 = window.size() - 1 - window.size() / 20;
+    std::nth_element(window.begin(), window.begin() + k05, window.end());
+    const float q05 = window[k05];
+    std::nth_element(window.begin(), window.begin() + k95, window.end());
+    const float q95 = window[k95];
+    const double cap = (path.radius_mm.empty() ? radius_mm : path.radius_mm[i]) * path.px_per_mm[i];
+    offset[i] = std::clamp(0.5 * (q05 + q95), -cap, cap);
+  }
+  // Fill the gaps with the nearest offset, then smooth (σ = window / 2 in arc length).
+  int last = -1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isnan(offset[i])) last = static_cast<int>(i);
+    else if (last >= 0) offset[i] = offset[static_cast<std::size_t>(last)];
+  if (last < 0) return;
+  for (std::size_t i = n; i-- > 0;)
+    if (!std::isnan(offset[i])) last = static_cast<int>(i);
+    else offset[i] = offset[static_cast<std::size_t>(last)];
+  std::vector<Vec2> moved(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double acc = 0.0, wsum = 0.0;
+    const double sigma = 0.5 * kRecentreWindowMm;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double ds = path.arc_mm[j] - path.arc_mm[i];
+      if (std::abs(ds) > 3.0 * sigma) continue;
+      const double w = std::exp(-0.5 * ds * ds / (sigma * sigma));
+      acc += w * offset[j];
+      wsum += w;
+    }
+    const Vec2 d = path.points_px[std::min(i + 1, n - 1)] - path.points_px[i == 0 ? 0 : i - 1];
+    const Vec2 normal = d.norm() > 0.0 ? Vec2(Vec2(-d.y(), d.x()) / d.norm()) : Vec2(Vec2::Zero());
+    // The sign convention of parameterise: positive offsets on the side of d × r > 0,
+    // i.e. along (−d_y, d_x).
+    moved[i] = path.points_px[i] + (acc / wsum) * normal;
+  }
+  path.points_px = std::move(moved);
+}
+
 struct Chain {
   std::vector<int> stents;  // device indices, proximal -> distal
   int path = -1;
   double score = 0.0;
-  double shift_mm = 0.0;   // arc length of the first stent's barycenter
-  double scale = 1.0;      // axial stretch
   bool ambiguous = false;
   double second_score = 0.0;
   std::vector<double> center_mm, boundary_mm, boundary_density;  // boundary i: between i, i+1
   double low_mm = 0.0, high_mm = 0.0;
 };
+
+// A fitted chain: the score, the barycenter arc length of each stent, and the best score
+// of any alignment whose first stent is at least half a stent spacing away (runner-up).
+struct FitResult {
+  double score = -std::numeric_limits<double>::infinity();
+  std::vector<double> centers_mm;
+  double second = -std::numeric_limits<double>::infinity();
+};
+
+// Splits between consecutive stents of a fitted chain: the minimum of the smoothed wire
+// profile between the two fitted centres, within 0.35 of a height of the fitted gap
+// (ties go to the gap's middle).
+std::vector<double> locate_boundaries(const Chain& c, const DetectionContext& ctx, const Profile& smooth) {
+  auto height = [&](std::size_t i) { return ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm; };
+  std::vector<double> out;
+  for (std::size_t i = 0; i + 1 < c.stents.size(); ++i) {
+    const double end_a = c.center_mm[i] + 0.5 * height(i);
+    const double start_b = c.center_mm[i + 1] - 0.5 * height(i + 1);
+    const double gap_mid = 0.5 * (end_a + start_b);
+    const double lo = std::max(c.center_mm[i], end_a - 0.35 * height(i));
+    const double hi = std::min(c.center_mm[i + 1], start_b + 0.35 * height(i + 1));
+    double best_s = gap_mid, best_v = std::numeric_limits<double>::infinity();
+    for (double x = lo; x <= hi; x += kBinMm) {
+      const double v = smooth.at(x) + 1e-6 * std::abs(x - gap_mid);
+      if (v < best_v) { best_v = v; best_s = x; }
+    }
+    out.push_back(best_s);
+  }
+  return out;
+}
+
+constexpr double kRigidScaleRange = 0.08;  // the whole device's stretch along the centerline
 
 double fitted_center(const Chain& c, const DetectionContext& ctx, std::size_t i, double shift, double scale) {
   const double x0 = ctx.stents[static_cast<std::size_t>(c.stents.front())].position_mm;
@@ -174,33 +288,10 @@ double template_score(const Chain& c, const DetectionContext& ctx, const Profile
   return score;
 }
 
-struct FitResult { double score, shift, scale, second; };
-
-// Splits between consecutive stents of a fitted chain: the minimum of the smoothed wire
-// profile between the two fitted centres, within 0.35 of a height of the fitted gap
-// (ties go to the gap's middle).
-std::vector<double> locate_boundaries(const Chain& c, const DetectionContext& ctx, const Profile& smooth) {
-  auto height = [&](std::size_t i) { return ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm; };
-  std::vector<double> out;
-  for (std::size_t i = 0; i + 1 < c.stents.size(); ++i) {
-    const double end_a = c.center_mm[i] + 0.5 * height(i);
-    const double start_b = c.center_mm[i + 1] - 0.5 * height(i + 1);
-    const double gap_mid = 0.5 * (end_a + start_b);
-    const double lo = std::max(c.center_mm[i], end_a - 0.35 * height(i));
-    const double hi = std::min(c.center_mm[i + 1], start_b + 0.35 * height(i + 1));
-    double best_s = gap_mid, best_v = std::numeric_limits<double>::infinity();
-    for (double x = lo; x <= hi; x += kBinMm) {
-      const double v = smooth.at(x) + 1e-6 * std::abs(x - gap_mid);
-      if (v < best_v) { best_v = v; best_s = x; }
-    }
-    out.push_back(best_s);
-  }
-  return out;
-}
-
-// Exhaustive search of shift (bin steps) × axial scale (1 % steps) of the chain's template.
-FitResult search_chain(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
-                       const DetectionParams& params, double empty_cost, double vis_lo, double vis_hi) {
+// Rigid template: exhaustive search of shift (bin steps) × axial scale (1 % steps, within
+// ±kRigidScaleRange). Its runner-up decides whether the device's position is ambiguous.
+FitResult rigid_search(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
+                       double empty_cost, double vis_lo, double vis_hi) {
   const auto& first = ctx.stents[static_cast<std::size_t>(c.stents.front())];
   const auto& last = ctx.stents[static_cast<std::size_t>(c.stents.back())];
   const double span = last.position_mm - first.position_mm;
@@ -209,41 +300,127 @@ FitResult search_chain(const Chain& c, const DetectionContext& ctx, const Profil
     min_spacing = std::min(min_spacing, ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm -
                                             ctx.stents[static_cast<std::size_t>(c.stents[i - 1])].position_mm);
   if (!std::isfinite(min_spacing)) min_spacing = first.height_mm;
-  const double lo = path.arc_mm.front() - span * (1.0 + params.fit_scale_range) - first.height_mm;
+  const double lo = path.arc_mm.front() - span * (1.0 + kRigidScaleRange) - first.height_mm;
   const double hi = path.arc_mm.back() + first.height_mm;
-  FitResult best{-std::numeric_limits<double>::infinity(), lo, 1.0, -std::numeric_limits<double>::infinity()};
+  FitResult best;
+  double best_shift = lo, best_scale = 1.0;
   std::vector<std::pair<double, double>> by_shift;  // (shift, best score over scales)
   for (double shift = lo; shift <= hi; shift += kBinMm) {
     double top = -std::numeric_limits<double>::infinity();
-    for (double k = 1.0 - params.fit_scale_range; k <= 1.0 + params.fit_scale_range + 1e-9; k += 0.01) {
+    for (double k = 1.0 - kRigidScaleRange; k <= 1.0 + kRigidScaleRange + 1e-9; k += 0.01) {
       const double s = template_score(c, ctx, prof, shift, k, empty_cost, vis_lo, vis_hi);
       top = std::max(top, s);
-      if (s > best.score) best = {s, shift, k, best.second};
+      if (s > best.score) { best.score = s; best_shift = shift; best_scale = k; }
     }
     by_shift.emplace_back(shift, top);
   }
   // Runner-up: the best alignment at least half a stent spacing away from the winner.
   for (const auto& [shift, s] : by_shift)
-    if (std::abs(shift - best.shift) >= 0.5 * min_spacing) best.second = std::max(best.second, s);
+    if (std::abs(shift - best_shift) >= 0.5 * min_spacing) best.second = std::max(best.second, s);
+  for (std::size_t i = 0; i < c.stents.size(); ++i) best.centers_mm.push_back(fitted_center(c, ctx, i, best_shift, best_scale));
   return best;
+}
+
+// Elastic template fit by dynamic programming over the stents' barycenter arc lengths
+// (bins of kBinMm): each stent is a box of its height, scoring the wire inside it, minus
+// `empty_cost` for the part of it on the visible centerline (so that a box put where the
+// image shows the centerline but no wire costs, while a stent beyond the image costs
+// nothing); consecutive stents are spaced as in the device within ±fit_scale_range (the
+// deployed graft foreshortens or stretches, and the device's route through a sac is
+// straighter than the lumen centerline whose arc length measures it), and the wire between
+// two boxes — or where they overlap — costs. O(stents × bins × spacing range).
+FitResult elastic_refine(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
+                         const DetectionParams& params, double empty_cost, double vis_lo, double vis_hi,
+                         const std::vector<double>& rigid_mm) {
+  const std::size_t m = c.stents.size();
+  auto stent = [&](std::size_t i) -> const ExpectedStent& { return ctx.stents[static_cast<std::size_t>(c.stents[i])]; };
+  const double e = params.fit_scale_range;
+  double span = 0.0, hmax = 0.0, min_spacing = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m; ++i) {
+    hmax = std::max(hmax, stent(i).height_mm);
+    if (i > 0) {
+      const double sp = stent(i).position_mm - stent(i - 1).position_mm;
+      span += sp;
+      min_spacing = std::min(min_spacing, sp);
+    }
+  }
+  if (!std::isfinite(min_spacing)) min_spacing = stent(0).height_mm;
+  const double x0 = path.arc_mm.front() - span * (1.0 + e) - hmax;
+  const int bins = static_cast<int>(std::ceil((path.arc_mm.back() + span * (1.0 + e) + hmax - x0) / kBinMm)) + 1;
+  auto at = [&](int b) { return x0 + b * kBinMm; };
+  auto node = [&](std::size_t i, double mid) {
+    if (std::abs(mid - rigid_mm[i]) > 0.35 * min_spacing) return -std::numeric_limits<double>::infinity();
+    const double h = stent(i).height_mm;
+    double v = prof.mass(mid - 0.5 * h, mid + 0.5 * h);
+    if (empty_cost > 0.0)
+      v -= empty_cost * std::max(0.0, std::min(vis_hi, mid + 0.5 * h) - std::max(vis_lo, mid - 0.5 * h)) / h;
+    return v;
+  };
+  // G[i][b]: best score of stents i..m-1 with stent i at bin b; next[i][b] its successor.
+  const double kNone = -std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> G(m, std::vector<double>(static_cast<std::size_t>(bins), kNone));
+  std::vector<std::vector<int>> next(m, std::vector<int>(static_cast<std::size_t>(bins), -1));
+  for (int b = 0; b < bins; ++b) G[m - 1][static_cast<std::size_t>(b)] = node(m - 1, at(b));
+  for (std::size_t i = m - 1; i-- > 0;) {
+    const double sp = stent(i + 1).position_mm - stent(i).position_mm;
+    const int lo = static_cast<int>(std::floor(sp * (1.0 - e) / kBinMm)), hi = static_cast<int>(std::ceil(sp * (1.0 + e) / kBinMm));
+    const double ha = stent(i).height_mm, hb = stent(i + 1).height_mm;
+    for (int b = 0; b < bins; ++b) {
+      double best = kNone;
+      int arg = -1;
+      const double end_a = at(b) + 0.5 * ha;
+      for (int k = std::max(1, lo); k <= hi && b + k < bins; ++k) {
+        const double start_b = at(b + k) - 0.5 * hb;
+        const double between = start_b >= end_a ? prof.mass(end_a, start_b) : prof.mass(start_b, end_a);
+        const double g = G[i + 1][static_cast<std::size_t>(b + k)];
+        if (g == kNone) continue;
+        const double v = g - between;
+        if (v > best) { best = v; arg = b + k; }
+      }
+      const double here = node(i, at(b));
+      if (arg < 0 || here == kNone) continue;
+      G[i][static_cast<std::size_t>(b)] = here + best;
+      next[i][static_cast<std::size_t>(b)] = arg;
+    }
+  }
+  FitResult out;
+  int b0 = -1;
+  for (int b = 0; b < bins; ++b)
+    if (G[0][static_cast<std::size_t>(b)] > out.score) { out.score = G[0][static_cast<std::size_t>(b)]; b0 = b; }
+  if (b0 < 0) return out;
+  for (std::size_t i = 0, b = static_cast<std::size_t>(b0); i < m; ++i) {
+    out.centers_mm.push_back(at(static_cast<int>(b)));
+    if (i + 1 < m) b = static_cast<std::size_t>(next[i][b]);
+  }
+  return out;
 }
 
 // Two passes: the plain template finds the rings; half their median wire mass is then the
 // cost of a box left empty on the visible centerline, which removes the ambiguity of a
-// device with more (identical) stents than the image shows.
+// device with more (identical) stents than the image shows. The rigid fit decides where
+// the device is and whether that is ambiguous; the elastic refinement then moves each
+// stent within ±0.35 of a spacing of it.
 FitResult fit_chain(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
                     const DetectionParams& params, double vis_lo, double vis_hi) {
-  const FitResult plain = search_chain(c, ctx, prof, path, params, 0.0, vis_lo, vis_hi);
+  const FitResult plain = rigid_search(c, ctx, prof, path, 0.0, vis_lo, vis_hi);
   std::vector<double> masses;
-  for (std::size_t i = 0; i < c.stents.size(); ++i) {
+  for (std::size_t i = 0; i < plain.centers_mm.size(); ++i) {
     const double h = ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm;
-    const double mid = fitted_center(c, ctx, i, plain.shift, plain.scale);
-    const double m = prof.mass(mid - 0.5 * h, mid + 0.5 * h);
+    const double m = prof.mass(plain.centers_mm[i] - 0.5 * h, plain.centers_mm[i] + 0.5 * h);
     if (m > 0.0) masses.push_back(m);
   }
-  if (masses.empty()) return plain;
-  std::nth_element(masses.begin(), masses.begin() + masses.size() / 2, masses.end());
-  return search_chain(c, ctx, prof, path, params, 0.5 * masses[masses.size() / 2], vis_lo, vis_hi);
+  double empty_cost = 0.0;
+  if (!masses.empty()) {
+    std::nth_element(masses.begin(), masses.begin() + masses.size() / 2, masses.end());
+    empty_cost = 0.5 * masses[masses.size() / 2];
+  }
+  const FitResult rigid = empty_cost > 0.0 ? rigid_search(c, ctx, prof, path, empty_cost, vis_lo, vis_hi) : plain;
+  if (rigid.centers_mm.size() != c.stents.size()) return rigid;
+  FitResult refined = elastic_refine(c, ctx, prof, path, params, empty_cost, vis_lo, vis_hi, rigid.centers_mm);
+  if (refined.centers_mm.size() != c.stents.size()) return rigid;
+  refined.second = rigid.second;
+  refined.score = std::max(refined.score, rigid.score);
+  return refined;
 }
 
 std::string fmt(double x, int digits = 1) {
@@ -266,8 +443,9 @@ Vec2 path_point_at(const ProjectedPath& path, double s_mm, double* px_per_mm) {
   return path.points_px[i] + t * (path.points_px[i + 1] - path.points_px[i]);
 }
 
-std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionContext& ctx,
+std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionContext& given,
                                          const DetectionParams& params) {
+  DetectionContext ctx = given;
   const std::size_t n_stents = ctx.stents.size();
   const std::size_t n_paths = ctx.paths.size();
   std::vector<StentRegion> regions(n_stents);
@@ -280,12 +458,29 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // and those within a tie tolerance (in the trunk the lines to both outlets coincide).
   double max_radius_mm = 0.0;
   for (const auto& st : ctx.stents) max_radius_mm = std::max(max_radius_mm, 0.5 * st.diameter_mm);
-  std::vector<std::vector<float>> s_lo(n_paths), s_hi(n_paths), d(n_paths);
-  for (std::size_t p = 0; p < n_paths; ++p)
-    parameterise(map, ctx.paths[p], pixels, max_radius_mm, s_lo[p], s_hi[p], d[p]);
   const double ppm = typical_px_per_mm(ctx);
   const double tie_px = std::max(2.0, 0.75 * ppm);
   const double reach_px = params.band_factor * max_radius_mm * ppm * 1.2 + 2.0;
+  std::vector<std::vector<float>> s_lo(n_paths), s_hi(n_paths), d(n_paths);
+  auto parameterise_all = [&] {
+    for (std::size_t p = 0; p < n_paths; ++p)
+      parameterise(map, ctx.paths[p], pixels, max_radius_mm, s_lo[p], s_hi[p], d[p]);
+  };
+  // Each line onto the device's own route, twice (the second pass sees the wire the first
+  // one brought within reach).
+  for (int iter = 0; iter < 2; ++iter) {
+    parameterise_all();
+    for (std::size_t p = 0; p < n_paths; ++p) {
+      std::vector<char> use(pixels.size(), 0);
+      for (std::size_t k = 0; k < pixels.size(); ++k) {
+        float dmin = kFar;
+        for (std::size_t q = 0; q < n_paths; ++q) dmin = std::min(dmin, d[q][k]);
+        use[k] = d[p][k] <= reach_px && d[p][k] <= dmin + tie_px;
+      }
+      recentre_path(map, ctx.paths[p], pixels, max_radius_mm, use);
+    }
+  }
+  parameterise_all();
   std::vector<std::vector<char>> candidate(n_paths, std::vector<char>(pixels.size(), 0));
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     float dmin = kFar;
@@ -367,8 +562,6 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     c.path = best_assign[ci];
     const FitResult& f = fits[ci][static_cast<std::size_t>(c.path)];
     c.score = f.score;
-    c.shift_mm = f.shift;
-    c.scale = f.scale;
     c.second_score = f.second;
     // Identical, evenly spaced stents make a template shifted by one stent almost as good
     // when wire is missing at an end; 3 % is well above the score noise of one ring's
@@ -377,7 +570,14 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     const Profile& prof = profiles[static_cast<std::size_t>(c.path)];
     const Profile smooth = smoothed(prof);
     const std::size_t m = c.stents.size();
-    for (std::size_t i = 0; i < m; ++i) c.center_mm.push_back(fitted_center(c, ctx, i, c.shift_mm, c.scale));
+    c.center_mm = f.centers_mm;
+    if (c.center_mm.size() != m) {  // no alignment at all (a line shorter than a spacing)
+      c.ambiguous = true;
+      c.center_mm.clear();
+      for (std::size_t i = 0; i < m; ++i)
+        c.center_mm.push_back(ctx.paths[static_cast<std::size_t>(c.path)].arc_mm.front() +
+                              ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm);
+    }
     auto height = [&](std::size_t i) { return ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm; };
     c.boundary_mm = locate_boundaries(c, ctx, smooth);
     c.low_mm = c.center_mm.front() - height(0);  // half a height of margin past each end
@@ -407,6 +607,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // wrong candidates smear into the gaps), then from the resolved profile.
   std::vector<int> owner(pixels.size(), -1);
   std::vector<std::pair<int, int>> ambiguous(pixels.size(), {-1, -1});
+  std::vector<char> firm(pixels.size(), 0);  // both candidates on the owner's interval
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1)
       for (Chain& c : chains) c.boundary_mm = locate_boundaries(c, ctx, smoothed(resolved_profile(c, owner)));
@@ -414,6 +615,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // Its two candidate arc lengths name one stent, or two (a front wire of one ring over a
   // back wire of its neighbour): those are resolved along the wire below.
   std::fill(owner.begin(), owner.end(), -1);
+  std::fill(firm.begin(), firm.end(), 0);
   std::fill(ambiguous.begin(), ambiguous.end(), std::pair{-1, -1});
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     for (const Chain& c : chains) {
@@ -427,8 +629,12 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       };
       const int a = stent_at(s_lo[p][k]), b = stent_at(s_hi[p][k]);
       if (a < 0 && b < 0) continue;
-      if (a == b || a < 0 || b < 0) owner[k] = std::max(a, b);
-      else ambiguous[k] = {a, b};
+      if (a == b || a < 0 || b < 0) {
+        owner[k] = std::max(a, b);
+        firm[k] = a == b;
+      } else {
+        ambiguous[k] = {a, b};
+      }
       break;
     }
   }
@@ -492,9 +698,18 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       for (const auto& [b, nb] : by_stent)
         if (a >= 0 && b > a && na >= 0.05 * total && nb >= 0.05 * total) merged.emplace_back(a, b);
   }
+  // The whole component goes to its majority, except the pixels whose two arc-length
+  // candidates both name another stent of the same branch: a protruding ellipse of the
+  // majority's ring would have one candidate on it; those are a neighbour's wire touching
+  // this ring. (Across branches the arc lengths are on different lines and the majority
+  // decides, as the legs' lines coincide near the fork.)
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     const auto it = majority.find(map.component[static_cast<std::size_t>(pixels[k])]);
-    if (it != majority.end()) owner[k] = it->second;
+    if (it == majority.end()) continue;
+    const bool neighbours_on_a_branch =
+        owner[k] >= 0 && ctx.stents[static_cast<std::size_t>(owner[k])].branch == ctx.stents[static_cast<std::size_t>(it->second)].branch;
+    if (owner[k] >= 0 && owner[k] != it->second && !(firm[k] && neighbours_on_a_branch)) owner[k] = it->second;
+    else if (owner[k] < 0) owner[k] = it->second;
   }
   for (std::size_t k = 0; k < pixels.size(); ++k)
     if (owner[k] >= 0) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
@@ -599,6 +814,53 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
                      fmt(expected, 0), " px at arc length ", fmt(r.s_center_mm), " mm of centerline line ",
                      r.path, ")");
     }
+  }
+
+  // Legs side by side: where a leg's fitted stent lies on the part of its line that another
+  // leg's line shares (the trunk, above the fork), the two legs' wires are at the same arc
+  // lengths of the same line, and nothing here tells which leg a wire belongs to.
+  const double shared_px = 0.25 * ppm * max_radius_mm;
+  for (std::size_t i = 0; i < n_stents; ++i) {
+    StentRegion& r = regions[i];
+    const int branch = ctx.stents[i].branch;
+    if (!r.reason.empty() || branch == 0) continue;
+    const Vec2 at = path_point_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm);
+    for (std::size_t j = 0; j < n_stents && r.reason.empty(); ++j) {
+      const StentRegion& o = regions[j];
+      if (ctx.stents[j].branch == 0 || ctx.stents[j].branch == branch || o.path == r.path || o.path < 0) continue;
+      const Vec2 other = path_point_at(ctx.paths[static_cast<std::size_t>(o.path)], r.s_center_mm);
+      const bool overlapping = o.s_low_mm < r.s_high_mm && r.s_low_mm < o.s_high_mm;
+      if (overlapping && (other - at).norm() < shared_px)
+        r.reason = cat("it lies beside stent ", j, " of the other leg where both legs' centerline lines coincide "
+                       "(the trunk above the fork): their wires cannot be told apart along the line");
+    }
+  }
+
+  // A stent that shares wire components with a neighbour which cannot be separated: the
+  // boundary between them is unknown, so part of its wire may be the neighbour's. To a fixed
+  // point (a stent so reported is itself a neighbour that cannot be separated).
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::string> shares(n_stents);
+    for (const auto& [comp, by] : comp_owners)
+      for (const auto& [a, na] : by) {
+        if (a < 0 || !regions[static_cast<std::size_t>(a)].reason.empty()) continue;
+        for (const auto& [b, nb] : by) {
+          if (b < 0 || b == a || regions[static_cast<std::size_t>(b)].reason.empty()) continue;
+          // 5 %: a ring's own fragments crossing a neighbour's (a few crossings) stay below.
+          const double frac =
+              static_cast<double>(na) / static_cast<double>(std::max<std::size_t>(1, regions[static_cast<std::size_t>(a)].pixels.size()));
+          if (frac > 0.05 && shares[static_cast<std::size_t>(a)].empty())
+            shares[static_cast<std::size_t>(a)] =
+                cat(fmt(100.0 * frac, 0), " % of its wire pixels are in wires joined to those of stent ", b,
+                    ", which cannot be separated; the boundary between them is unknown");
+        }
+      }
+    for (std::size_t i = 0; i < n_stents; ++i)
+      if (regions[i].reason.empty() && !shares[i].empty()) {
+        regions[i].reason = shares[i];
+        changed = true;
+      }
   }
   return regions;
 }

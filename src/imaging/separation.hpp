@@ -2,14 +2,19 @@
 // Internal: splits the wire map into one pixel set per stent, using the device (stents per
 // branch, order, positions, heights) and the projected lumen centerline.
 //
-// Every wire pixel is parameterised by the 3D arc length s (mm) of its nearest point on a
-// projected centerline line — 3D arc length, so that foreshortening does not change the
+// Each projected centerline line is first moved onto the device's own route (the middle of
+// the wire seen around it: the device crosses a sac straighter than the lumen's
+// centerline). Every wire pixel is then parameterised by the 3D arc length s (mm) of its
+// nearest point on a line — 3D arc length, so that foreshortening does not change the
 // device's spacing. Along each line the wire density profile is matched to the device's
-// template (one box per stent, empty gaps between), the boundaries between neighbours are
-// put at the density minima near the fitted gaps, and connected wire components vote so
-// that a ring protruding past a boundary stays whole. Neighbours whose wires are one
-// component *and* dense at the split are not separable: both get a reason instead of
-// wires that may belong to the other.
+// template (one box per stent, empty gaps between): a rigid fit decides where the device is
+// and whether that is ambiguous, an elastic one (dynamic programming, each spacing within
+// ±fit_scale_range) lets every stent follow the deployed graft. The boundaries between
+// neighbours are put at the density minima near the fitted gaps, and connected wire
+// components vote so that a ring protruding past a boundary stays whole. Never a guess:
+// neighbours whose wires are one component *and* dense at the split, a stent sharing wire
+// with a neighbour that cannot be separated, legs side by side where their lines coincide —
+// these get a reason instead of wires that may belong to another stent.
 #include <string>
 #include <vector>
 

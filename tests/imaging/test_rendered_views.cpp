@@ -4,14 +4,8 @@
 // the patient's axis. Until the phantom's deployed cases exist, this is the verification
 // with perspective and realistic noise; the figures are printed for docs/imaging.md.
 //
-// Truth projected diameter (the measurement's definition, measure.hpp): the truth wire
-// centerline projected with the case camera, in the frame of the projected truth axis at
-// the projected truth barycenter; in each end band (end_band_length: the end's whole apex
-// ellipse, whose extent along the axis is the width across it times sin α, α = the truth
-// axis' angle to the detector plane seen from the source, plus end_band_fraction of the
-// remaining height) the extent across the axis, max − min: the major axis of the end's
-// projected apex ellipse, i.e. the end's diameter times the local magnification, which is
-// what Stage 1 reads d_p and d_d as.
+// Truth projected barycenter and diameters: cases/projected_truth.hpp (the same geometric
+// definition as the measurement).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +19,8 @@
 #include "io/json_io.hpp"
 #include "phantom/config.hpp"
 #include "phantom/fluoro.hpp"
+
+#include "cases/projected_truth.hpp"
 
 using namespace evar;
 
@@ -129,19 +125,16 @@ Figures run_view(const View& vw) {
     }
     ++f.observed;
     const auto& st = dev.stents[i];
-    const Vec3 bw = world(st.frame.origin), aw = R * st.frame.rotation.col(2);
-    const Vec2 b = cam.project(bw).pixel;
-    const Vec2 a = (cam.project(bw + aw).pixel - b).normalized();
-    // Angle of the truth axis to the plane perpendicular to the ray through its barycenter.
-    const double sin_tilt = std::abs(aw.dot(cam.back_project(b).direction));
-    std::vector<Vec2> pts;
-    for (const Vec3& p : device::wire_in_device(st, 0.2)) pts.push_back(cam.project(world(p)).pixel - b);
-    const double e = (o.barycenter_px - b).norm();
+    std::vector<Vec3> wire_world;
+    for (const Vec3& p : device::wire_in_device(st, 0.2)) wire_world.push_back(world(p));
+    const test::ProjectedStentTruth t = test::project_stent_truth(cam, wire_world, world(st.frame.origin),
+                                                                  R * st.frame.rotation.col(2), params.end_band_fraction);
+    const double e = (o.barycenter_px - t.barycenter_px).norm();
     f.bary_mean_px += e;
     f.bary_max_px = std::max(f.bary_max_px, e);
     ++nb;
     for (const bool distal : {false, true}) {
-      const double dt = imaging::end_width(pts, a, params.end_band_fraction, distal, sin_tilt);
+      const double dt = distal ? t.distal_px : t.proximal_px;
       const double dm = distal ? o.distal_diameter_px : o.proximal_diameter_px;
       f.diam_max_rel = std::max(f.diam_max_rel, std::abs(dm - dt) / dt);
     }
