@@ -69,8 +69,7 @@ struct DetectionParams {
   double frangi_gamma = 0.04;       ///< in units of the background-normalised intensity
   double hysteresis_low_ratio = 0.4;  ///< low threshold = ratio · high (Otsu) threshold
   double min_component_mm = 2.0;    ///< drop wire-map components shorter than this (object mm)
-  double fit_scale_range = 0.25;    ///< allowed stretch of each stent-to-stent spacing along the
-                                    ///< centerline (deployed graft, straighter route than the lumen's)
+  double fit_scale_range = 0.08;    ///< allowed axial stretch of the device along the centerline
   double max_boundary_density = 0.3;  ///< wire density at a split, relative to the stents' own,
                                       ///< above which merged neighbours count as overlapping
   double max_continuity_fraction = 0.1;  ///< a stent whose wire pixels were more than this

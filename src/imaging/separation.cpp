@@ -16,6 +16,10 @@ namespace {
 
 constexpr double kBinMm = 0.25;  // profile resolution along the centerline, mm
 constexpr float kFar = std::numeric_limits<float>::infinity();
+// A stent in a lumen more than 10 % wider than itself is not held coaxial by the wall; it
+// may tilt on its own by up to ~20° (phantom: free rings in the sac at up to 15°).
+constexpr double kFreeLumenRatio = 1.1;
+constexpr double kTanFreeTilt = 0.364;  // tan 20°
 
 // Arc lengths and distance of each pixel of `pixels` with respect to `path`.
 // A distance transform with labels finds the nearest rasterised centerline point in
@@ -90,11 +94,16 @@ void parameterise(const WireMap& map, const ProjectedPath& path, const std::vect
     const double ppm = path.px_per_mm[i] + best_t * (path.px_per_mm[i + 1] - path.px_per_mm[i]);
     const double cos_a = ds > 0.0 ? std::clamp((pts[i + 1] - pts[i]).norm() / (ppm * ds), 0.05, 1.0) : 1.0;
     const double tan_a = std::sqrt(1.0 - cos_a * cos_a) / cos_a;
-    const double radius = path.radius_mm.empty()
-                              ? default_radius_mm
-                              : std::min(default_radius_mm, path.radius_mm[i] + best_t * (path.radius_mm[i + 1] - path.radius_mm[i]));
+    const double lumen = path.radius_mm.empty()
+                             ? default_radius_mm
+                             : path.radius_mm[i] + best_t * (path.radius_mm[i + 1] - path.radius_mm[i]);
+    const double radius = std::min(default_radius_mm, lumen);
+    // Where the lumen is wider than the stents (a sac), a ring is not held coaxial with the
+    // centerline and may tilt on its own, out of the image plane too: its front and back
+    // may then be kFreeTiltDeg apart in arc length whatever the line's own tilt.
+    const double tan_use = lumen > kFreeLumenRatio * default_radius_mm ? std::max(tan_a, kTanFreeTilt) : tan_a;
     const double c = std::min(1.0, best / (radius * ppm));
-    const double half = radius * std::sqrt(1.0 - c * c) * tan_a;
+    const double half = radius * std::sqrt(1.0 - c * c) * tan_use;
     if (lateral_px) {
       const Vec2 d = pts[i + 1] - pts[i];
       const Vec2 r = p - pts[i];
@@ -262,8 +271,6 @@ std::vector<double> locate_boundaries(const Chain& c, const DetectionContext& ct
   return out;
 }
 
-constexpr double kRigidScaleRange = 0.08;  // the whole device's stretch along the centerline
-
 double fitted_center(const Chain& c, const DetectionContext& ctx, std::size_t i, double shift, double scale) {
   const double x0 = ctx.stents[static_cast<std::size_t>(c.stents.front())].position_mm;
   return shift + scale * (ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm - x0);
@@ -288,10 +295,10 @@ double template_score(const Chain& c, const DetectionContext& ctx, const Profile
   return score;
 }
 
-// Rigid template: exhaustive search of shift (bin steps) × axial scale (1 % steps, within
-// ±kRigidScaleRange). Its runner-up decides whether the device's position is ambiguous.
+// Exhaustive search of shift (bin steps) × axial scale (1 % steps) of the chain's template;
+// its runner-up decides whether the device's position is ambiguous.
 FitResult rigid_search(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
-                       double empty_cost, double vis_lo, double vis_hi) {
+                       const DetectionParams& params, double empty_cost, double vis_lo, double vis_hi) {
   const auto& first = ctx.stents[static_cast<std::size_t>(c.stents.front())];
   const auto& last = ctx.stents[static_cast<std::size_t>(c.stents.back())];
   const double span = last.position_mm - first.position_mm;
@@ -300,14 +307,14 @@ FitResult rigid_search(const Chain& c, const DetectionContext& ctx, const Profil
     min_spacing = std::min(min_spacing, ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm -
                                             ctx.stents[static_cast<std::size_t>(c.stents[i - 1])].position_mm);
   if (!std::isfinite(min_spacing)) min_spacing = first.height_mm;
-  const double lo = path.arc_mm.front() - span * (1.0 + kRigidScaleRange) - first.height_mm;
+  const double lo = path.arc_mm.front() - span * (1.0 + params.fit_scale_range) - first.height_mm;
   const double hi = path.arc_mm.back() + first.height_mm;
   FitResult best;
   double best_shift = lo, best_scale = 1.0;
   std::vector<std::pair<double, double>> by_shift;  // (shift, best score over scales)
   for (double shift = lo; shift <= hi; shift += kBinMm) {
     double top = -std::numeric_limits<double>::infinity();
-    for (double k = 1.0 - kRigidScaleRange; k <= 1.0 + kRigidScaleRange + 1e-9; k += 0.01) {
+    for (double k = 1.0 - params.fit_scale_range; k <= 1.0 + params.fit_scale_range + 1e-9; k += 0.01) {
       const double s = template_score(c, ctx, prof, shift, k, empty_cost, vis_lo, vis_hi);
       top = std::max(top, s);
       if (s > best.score) { best.score = s; best_shift = shift; best_scale = k; }
@@ -321,106 +328,21 @@ FitResult rigid_search(const Chain& c, const DetectionContext& ctx, const Profil
   return best;
 }
 
-// Elastic template fit by dynamic programming over the stents' barycenter arc lengths
-// (bins of kBinMm): each stent is a box of its height, scoring the wire inside it, minus
-// `empty_cost` for the part of it on the visible centerline (so that a box put where the
-// image shows the centerline but no wire costs, while a stent beyond the image costs
-// nothing); consecutive stents are spaced as in the device within ±fit_scale_range (the
-// deployed graft foreshortens or stretches, and the device's route through a sac is
-// straighter than the lumen centerline whose arc length measures it), and the wire between
-// two boxes — or where they overlap — costs. O(stents × bins × spacing range).
-FitResult elastic_refine(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
-                         const DetectionParams& params, double empty_cost, double vis_lo, double vis_hi,
-                         const std::vector<double>& rigid_mm) {
-  const std::size_t m = c.stents.size();
-  auto stent = [&](std::size_t i) -> const ExpectedStent& { return ctx.stents[static_cast<std::size_t>(c.stents[i])]; };
-  const double e = params.fit_scale_range;
-  double span = 0.0, hmax = 0.0, min_spacing = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < m; ++i) {
-    hmax = std::max(hmax, stent(i).height_mm);
-    if (i > 0) {
-      const double sp = stent(i).position_mm - stent(i - 1).position_mm;
-      span += sp;
-      min_spacing = std::min(min_spacing, sp);
-    }
-  }
-  if (!std::isfinite(min_spacing)) min_spacing = stent(0).height_mm;
-  const double x0 = path.arc_mm.front() - span * (1.0 + e) - hmax;
-  const int bins = static_cast<int>(std::ceil((path.arc_mm.back() + span * (1.0 + e) + hmax - x0) / kBinMm)) + 1;
-  auto at = [&](int b) { return x0 + b * kBinMm; };
-  auto node = [&](std::size_t i, double mid) {
-    if (std::abs(mid - rigid_mm[i]) > 0.35 * min_spacing) return -std::numeric_limits<double>::infinity();
-    const double h = stent(i).height_mm;
-    double v = prof.mass(mid - 0.5 * h, mid + 0.5 * h);
-    if (empty_cost > 0.0)
-      v -= empty_cost * std::max(0.0, std::min(vis_hi, mid + 0.5 * h) - std::max(vis_lo, mid - 0.5 * h)) / h;
-    return v;
-  };
-  // G[i][b]: best score of stents i..m-1 with stent i at bin b; next[i][b] its successor.
-  const double kNone = -std::numeric_limits<double>::infinity();
-  std::vector<std::vector<double>> G(m, std::vector<double>(static_cast<std::size_t>(bins), kNone));
-  std::vector<std::vector<int>> next(m, std::vector<int>(static_cast<std::size_t>(bins), -1));
-  for (int b = 0; b < bins; ++b) G[m - 1][static_cast<std::size_t>(b)] = node(m - 1, at(b));
-  for (std::size_t i = m - 1; i-- > 0;) {
-    const double sp = stent(i + 1).position_mm - stent(i).position_mm;
-    const int lo = static_cast<int>(std::floor(sp * (1.0 - e) / kBinMm)), hi = static_cast<int>(std::ceil(sp * (1.0 + e) / kBinMm));
-    const double ha = stent(i).height_mm, hb = stent(i + 1).height_mm;
-    for (int b = 0; b < bins; ++b) {
-      double best = kNone;
-      int arg = -1;
-      const double end_a = at(b) + 0.5 * ha;
-      for (int k = std::max(1, lo); k <= hi && b + k < bins; ++k) {
-        const double start_b = at(b + k) - 0.5 * hb;
-        const double between = start_b >= end_a ? prof.mass(end_a, start_b) : prof.mass(start_b, end_a);
-        const double g = G[i + 1][static_cast<std::size_t>(b + k)];
-        if (g == kNone) continue;
-        const double v = g - between;
-        if (v > best) { best = v; arg = b + k; }
-      }
-      const double here = node(i, at(b));
-      if (arg < 0 || here == kNone) continue;
-      G[i][static_cast<std::size_t>(b)] = here + best;
-      next[i][static_cast<std::size_t>(b)] = arg;
-    }
-  }
-  FitResult out;
-  int b0 = -1;
-  for (int b = 0; b < bins; ++b)
-    if (G[0][static_cast<std::size_t>(b)] > out.score) { out.score = G[0][static_cast<std::size_t>(b)]; b0 = b; }
-  if (b0 < 0) return out;
-  for (std::size_t i = 0, b = static_cast<std::size_t>(b0); i < m; ++i) {
-    out.centers_mm.push_back(at(static_cast<int>(b)));
-    if (i + 1 < m) b = static_cast<std::size_t>(next[i][b]);
-  }
-  return out;
-}
-
 // Two passes: the plain template finds the rings; half their median wire mass is then the
 // cost of a box left empty on the visible centerline, which removes the ambiguity of a
-// device with more (identical) stents than the image shows. The rigid fit decides where
-// the device is and whether that is ambiguous; the elastic refinement then moves each
-// stent within ±0.35 of a spacing of it.
+// device with more (identical) stents than the image shows.
 FitResult fit_chain(const Chain& c, const DetectionContext& ctx, const Profile& prof, const ProjectedPath& path,
                     const DetectionParams& params, double vis_lo, double vis_hi) {
-  const FitResult plain = rigid_search(c, ctx, prof, path, 0.0, vis_lo, vis_hi);
+  const FitResult plain = rigid_search(c, ctx, prof, path, params, 0.0, vis_lo, vis_hi);
   std::vector<double> masses;
   for (std::size_t i = 0; i < plain.centers_mm.size(); ++i) {
     const double h = ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm;
     const double m = prof.mass(plain.centers_mm[i] - 0.5 * h, plain.centers_mm[i] + 0.5 * h);
     if (m > 0.0) masses.push_back(m);
   }
-  double empty_cost = 0.0;
-  if (!masses.empty()) {
-    std::nth_element(masses.begin(), masses.begin() + masses.size() / 2, masses.end());
-    empty_cost = 0.5 * masses[masses.size() / 2];
-  }
-  const FitResult rigid = empty_cost > 0.0 ? rigid_search(c, ctx, prof, path, empty_cost, vis_lo, vis_hi) : plain;
-  if (rigid.centers_mm.size() != c.stents.size()) return rigid;
-  FitResult refined = elastic_refine(c, ctx, prof, path, params, empty_cost, vis_lo, vis_hi, rigid.centers_mm);
-  if (refined.centers_mm.size() != c.stents.size()) return rigid;
-  refined.second = rigid.second;
-  refined.score = std::max(refined.score, rigid.score);
-  return refined;
+  if (masses.empty()) return plain;
+  std::nth_element(masses.begin(), masses.begin() + masses.size() / 2, masses.end());
+  return rigid_search(c, ctx, prof, path, params, 0.5 * masses[masses.size() / 2], vis_lo, vis_hi);
 }
 
 std::string fmt(double x, int digits = 1) {
@@ -781,6 +703,17 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
           r.reason = cat("its wires merge with those of stent ", other,
                          " in projection (wire density at the split ", fmt(100.0 * density, 0),
                          " % of the stents' own); cannot be separated");
+      }
+    }
+    // No gap at a split whose neighbour cannot be separated: nothing in the image confirms
+    // where this stent ends (a gap would), so its outline may hold the neighbour's wire.
+    for (std::size_t i = 0; i + 1 < c.stents.size(); ++i) {
+      if (c.boundary_density[i] <= params.max_boundary_density) continue;
+      for (const auto& [self, other] : {std::pair{c.stents[i], c.stents[i + 1]}, std::pair{c.stents[i + 1], c.stents[i]}}) {
+        auto& r = regions[static_cast<std::size_t>(self)];
+        if (r.reason.empty() && !regions[static_cast<std::size_t>(other)].reason.empty())
+          r.reason = cat("no gap between it and stent ", other, " (wire density at the split ",
+                         fmt(100.0 * c.boundary_density[i], 0), " % of the stents' own), which cannot be separated");
       }
     }
   }

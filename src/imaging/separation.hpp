@@ -7,13 +7,13 @@
 // centerline). Every wire pixel is then parameterised by the 3D arc length s (mm) of its
 // nearest point on a line — 3D arc length, so that foreshortening does not change the
 // device's spacing. Along each line the wire density profile is matched to the device's
-// template (one box per stent, empty gaps between): a rigid fit decides where the device is
-// and whether that is ambiguous, an elastic one (dynamic programming, each spacing within
-// ±fit_scale_range) lets every stent follow the deployed graft. The boundaries between
+// template (one box per stent, empty gaps between; where the lumen is wider than the
+// stents, a ring's front and back are allowed a tilt of its own). The boundaries between
 // neighbours are put at the density minima near the fitted gaps, and connected wire
 // components vote so that a ring protruding past a boundary stays whole. Never a guess:
 // neighbours whose wires are one component *and* dense at the split, a stent sharing wire
-// with a neighbour that cannot be separated, legs side by side where their lines coincide —
+// with a neighbour that cannot be separated or no gap to it, legs side by side where their
+// lines coincide —
 // these get a reason instead of wires that may belong to another stent.
 #include <string>
 #include <vector>
