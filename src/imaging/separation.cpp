@@ -705,10 +705,11 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
                          " % of the stents' own); cannot be separated");
       }
     }
-    // No gap at a split whose neighbour cannot be separated: nothing in the image confirms
-    // where this stent ends (a gap would), so its outline may hold the neighbour's wire.
+    // No clear gap at a split whose neighbour cannot be separated: nothing in the image
+    // confirms where this stent ends (a gap would), so its outline may hold the neighbour's
+    // wire. Clear: at most a tenth of the stents' own density (a few crossing or noise pixels).
     for (std::size_t i = 0; i + 1 < c.stents.size(); ++i) {
-      if (c.boundary_density[i] <= params.max_boundary_density) continue;
+      if (c.boundary_density[i] <= 0.1) continue;
       for (const auto& [self, other] : {std::pair{c.stents[i], c.stents[i + 1]}, std::pair{c.stents[i + 1], c.stents[i]}}) {
         auto& r = regions[static_cast<std::size_t>(self)];
         if (r.reason.empty() && !regions[static_cast<std::size_t>(other)].reason.empty())
