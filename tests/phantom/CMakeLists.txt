@@ -1,2 +1,3 @@
 evar_add_test(phantom)
-evar_add_case_test(phantom_cases evar::phantom evar::io evar::carm)
+find_package(TBB REQUIRED)  # the determinism test runs the generator on one thread
+evar_add_case_test(phantom_cases evar::phantom evar::io evar::carm TBB::tbb)

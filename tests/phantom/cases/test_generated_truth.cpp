@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include <tbb/global_control.h>
+
 #include "carm/camera.hpp"
 #include "io/image_io.hpp"
 #include "io/json_io.hpp"
@@ -192,15 +194,19 @@ TEST(PhantomFenestrations, EndNearTheirOstia) {
   }
   EXPECT_GE(fenestrated_cases, 1);
 }
-// Determinism across processes: the case generated here equals, byte for byte, the one the
-// fixture's `evardeploy phantom` wrote for the same preset and seed (case.json differs only
-// by the folder its absolute paths name). One small case (tube) is generated in-process.
+// Determinism across processes and thread counts: the case generated here on ONE thread
+// equals, byte for byte, the one the fixture's `evardeploy phantom` wrote for the same
+// preset and seed with every core (stents deployed in parallel); case.json differs only by
+// the folder its absolute paths name. One small case (tube) is generated in-process.
 TEST(PhantomDeterminism, SameSeedByteIdenticalDifferentSeedDifferentAnatomy) {
   namespace fs = std::filesystem;
   const test::PhantomCaseId s1{"tube", 1}, s2{"tube", 2};
   const fs::path here = fs::temp_directory_path() / "evar_phantom_determinism" / s1.name();
   fs::remove_all(here);
-  write_case_folder(generate_case(load_config(preset_path(EVAR_DATA_DIR, s1.preset), "", s1.seed)), here.string());
+  {
+    const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    write_case_folder(generate_case(load_config(preset_path(EVAR_DATA_DIR, s1.preset), "", s1.seed)), here.string());
+  }
   for (const char* f : {"lumen.vtp", "centerline.vtp", "device.json", "view0.png", "truth.json", "preview.png",
                         "phantom.json"})
     EXPECT_TRUE(slurp(here / f) == slurp(s1.dir() / f)) << f << " differs from " << s1.dir() / f;
