@@ -64,9 +64,11 @@ TEST_P(EveryCase, TruthStentsLieInsideTheLumen) {
   const LoadedCase& c = loaded(GetParam());
   ASSERT_EQ(c.truth.stents.size(), c.device.stents.size());
   const double r_wire = 0.5 * c.device.wire.diameter_mm;
+  double worst_case = -1e9;
   for (const io::TruthStent& s : c.truth.stents) {
     double worst = -1e9;
     for (const Vec3& p : s.points_mm) worst = std::max(worst, c.tree.sdf(p, true));
+    worst_case = std::max(worst_case, worst);
     // The acceptance: no wire point outside the lumen by more than the wire radius.
     // Measured against the analytic wall; lumen.vtp is within 0.4 mm of it (LumenSurface test).
     EXPECT_LE(worst, r_wire) << "stent " << s.index;
@@ -75,6 +77,7 @@ TEST_P(EveryCase, TruthStentsLieInsideTheLumen) {
       EXPECT_LE((s.points_mm[(i + 1) % s.points_mm.size()] - s.points_mm[i]).norm(), 0.5 + 1e-9);
     EXPECT_NEAR(s.axis.norm(), 1.0, 1e-9);  // written with 17 digits: unit to round-off
   }
+  RecordProperty("worst_outside_um", static_cast<int>(std::lround(1000.0 * worst_case)));
 }
 
 // Whether `p` lies inside the convex hull of `points`: no half-plane through p holds them
@@ -148,6 +151,7 @@ TEST_P(EveryCase, LegsLieSideBySide) {
     dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
   }
   int pairs = 0;
+  double min_gap = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < c.truth.stents.size(); ++a)
     for (std::size_t b = a + 1; b < c.truth.stents.size(); ++b) {
       const io::StentSpec &sa = c.device.stents[a], &sb = c.device.stents[b];
@@ -163,8 +167,10 @@ TEST_P(EveryCase, LegsLieSideBySide) {
         gap = std::max(gap, lo_b - hi_a);
       }
       EXPECT_GT(gap, -0.6) << "stents " << a << " (" << sa.branch << ") and " << b << " (" << sb.branch << ")";
+      min_gap = std::min(min_gap, gap);
     }
   RecordProperty("leg_pairs_checked", pairs);
+  if (pairs > 0) RecordProperty("min_gap_um", static_cast<int>(std::lround(1000.0 * min_gap)));
 }
 
 INSTANTIATE_TEST_SUITE_P(PhantomCases, EveryCase, ::testing::ValuesIn(test::phantom_cases()), test::PhantomCaseName());
