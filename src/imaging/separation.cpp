@@ -163,12 +163,12 @@ constexpr double kRecentreWindowMm = 8.0;
 
 // `use[k]`: pixel k is near this line and no other line is clearly nearer (below a fork,
 // the other leg's wire must not pull the line towards it).
-void recentre_path(const WireMap& map, ProjectedPath& path, const std::vector<int>& pixels, double radius_mm,
-                   const std::vector<char>& use) {
-  std::vector<float> lo, hi, dist, lat;
-  parameterise(map, path, pixels, radius_mm, lo, hi, dist, &lat);
+// `lo`, `hi`, `lat`: the wire pixels' candidate arc lengths and signed offsets on this line
+// (parameterise); `radius_mm` caps the move where the line has no lumen radii.
+void recentre_path(ProjectedPath& path, const std::vector<float>& lo, const std::vector<float>& hi,
+                   const std::vector<float>& lat, const std::vector<char>& use, double radius_mm) {
   std::vector<std::pair<float, float>> by_s;  // (foot arc length, signed offset px)
-  for (std::size_t k = 0; k < pixels.size(); ++k)
+  for (std::size_t k = 0; k < use.size(); ++k)
     if (use[k]) by_s.emplace_back(0.5f * (lo[k] + hi[k]), lat[k]);
   std::sort(by_s.begin(), by_s.end());
   const std::size_t n = path.points_px.size();
@@ -383,10 +383,10 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   const double ppm = typical_px_per_mm(ctx);
   const double tie_px = std::max(2.0, 0.75 * ppm);
   const double reach_px = params.band_factor * max_radius_mm * ppm * 1.2 + 2.0;
-  std::vector<std::vector<float>> s_lo(n_paths), s_hi(n_paths), d(n_paths);
+  std::vector<std::vector<float>> s_lo(n_paths), s_hi(n_paths), d(n_paths), lateral(n_paths);
   auto parameterise_all = [&] {
     for (std::size_t p = 0; p < n_paths; ++p)
-      parameterise(map, ctx.paths[p], pixels, max_radius_mm, s_lo[p], s_hi[p], d[p]);
+      parameterise(map, ctx.paths[p], pixels, max_radius_mm, s_lo[p], s_hi[p], d[p], &lateral[p]);
   };
   // Each line onto the device's own route, twice (the second pass sees the wire the first
   // one brought within reach).
@@ -399,7 +399,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         for (std::size_t q = 0; q < n_paths; ++q) dmin = std::min(dmin, d[q][k]);
         use[k] = d[p][k] <= reach_px && d[p][k] <= dmin + tie_px;
       }
-      recentre_path(map, ctx.paths[p], pixels, max_radius_mm, use);
+      recentre_path(ctx.paths[p], s_lo[p], s_hi[p], lateral[p], use, max_radius_mm);
     }
   }
   parameterise_all();
