@@ -237,6 +237,7 @@ struct Chain {
   double score = 0.0;
   bool ambiguous = false;
   double second_score = 0.0;
+  std::vector<char> stent_ambiguous;  // per stent (refit_parts may clear the main body's or a leg's)
   std::vector<double> center_mm, boundary_mm, boundary_density;  // boundary i: between i, i+1
   double low_mm = 0.0, high_mm = 0.0;
 };
@@ -343,6 +344,45 @@ FitResult fit_chain(const Chain& c, const DetectionContext& ctx, const Profile& 
   if (masses.empty()) return plain;
   std::nth_element(masses.begin(), masses.begin() + masses.size() / 2, masses.end());
   return rigid_search(c, ctx, prof, path, params, 0.5 * masses[masses.size() / 2], vis_lo, vis_hi);
+}
+
+// The whole chain (main body + leg) fits ambiguously, e.g. when the deployed spacing of the
+// legs is not the device's: the main body alone is fitted, and if that is unambiguous, the
+// leg alone on the profile beyond the main body's fitted end (its wire removed from the
+// profile, so the leg cannot be put on the main body's rings). Each part that fits
+// unambiguously keeps its own centres.
+void refit_parts(Chain& c, const DetectionContext& ctx, const Profile& prof, const DetectionParams& params,
+                 double vis_lo, double vis_hi) {
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(c.path)];
+  Chain main_part, leg;
+  std::vector<std::size_t> main_at, leg_at;
+  for (std::size_t i = 0; i < c.stents.size(); ++i) {
+    const bool on_main = ctx.stents[static_cast<std::size_t>(c.stents[i])].branch == 0;
+    (on_main ? main_part : leg).stents.push_back(c.stents[i]);
+    (on_main ? main_at : leg_at).push_back(i);
+  }
+  if (main_part.stents.size() < 2 || leg.stents.empty()) return;
+  auto unambiguous = [](const FitResult& f, std::size_t n) {
+    return f.score > 0.0 && f.second < 0.97 * f.score && f.centers_mm.size() == n;
+  };
+  const FitResult fm = fit_chain(main_part, ctx, prof, path, params, vis_lo, vis_hi);
+  if (!unambiguous(fm, main_part.stents.size())) return;
+  for (std::size_t k = 0; k < main_at.size(); ++k) {
+    c.center_mm[main_at[k]] = fm.centers_mm[k];
+    c.stent_ambiguous[main_at[k]] = 0;
+  }
+  const auto& last = ctx.stents[static_cast<std::size_t>(main_part.stents.back())];
+  const double main_end = fm.centers_mm.back() + 0.5 * last.height_mm;
+  Profile beyond = prof;
+  for (std::size_t b = 0; b < beyond.counts.size(); ++b)
+    if (beyond.s0 + (static_cast<double>(b) + 1.0) * kBinMm <= main_end) beyond.counts[b] = 0.0;
+  for (std::size_t b = 0; b < beyond.counts.size(); ++b) beyond.prefix[b + 1] = beyond.prefix[b] + beyond.counts[b];
+  const FitResult fl = fit_chain(leg, ctx, beyond, path, params, std::max(vis_lo, main_end), vis_hi);
+  if (!unambiguous(fl, leg.stents.size()) || fl.centers_mm.front() < main_end) return;
+  for (std::size_t k = 0; k < leg_at.size(); ++k) {
+    c.center_mm[leg_at[k]] = fl.centers_mm[k];
+    c.stent_ambiguous[leg_at[k]] = 0;
+  }
 }
 
 std::string fmt(double x, int digits = 1) {
@@ -500,6 +540,9 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         c.center_mm.push_back(ctx.paths[static_cast<std::size_t>(c.path)].arc_mm.front() +
                               ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm);
     }
+    c.stent_ambiguous.assign(m, c.ambiguous ? 1 : 0);
+    if (c.ambiguous && c.center_mm.size() == m) refit_parts(c, ctx, prof, params, vis_lo[static_cast<std::size_t>(c.path)],
+                                                          vis_hi[static_cast<std::size_t>(c.path)]);
     auto height = [&](std::size_t i) { return ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm; };
     c.boundary_mm = locate_boundaries(c, ctx, smooth);
     c.low_mm = c.center_mm.front() - height(0);  // half a height of margin past each end
@@ -686,7 +729,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       // Projected length = h · ppm · cos α for a line tilted out of the image plane by α.
       const double cos_a = std::clamp((b - a).norm() / (h * r.px_per_mm), 0.0, 1.0);
       r.sin_tilt = std::sqrt(1.0 - cos_a * cos_a);
-      if (c.ambiguous)
+      if (c.stent_ambiguous[i])
         r.reason = cat("the device's position along centerline line ", c.path,
                        " is ambiguous (template fit score ", fmt(c.score, 0), ", runner-up ",
                        fmt(c.second_score, 0), " half a stent or more away)");
