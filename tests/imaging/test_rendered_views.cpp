@@ -198,8 +198,9 @@ TEST(RenderedViews, FenestratedLowDoseIsRightOrReported) {
 }
 
 // KNOWN TO FAIL (docs/imaging.md, "Open problems"): the bifurcated device, whose legs lie
-// side by side and whose 168 mm do not fit the 155 mm field of view at this magnification —
-// some leg stents are observed with wires of the other leg. Run with
+// side by side and whose 168 mm do not fit the 155 mm field of view at this magnification:
+// 0–1 of 20 stents observed (ambiguous fit, rings merging in projection, legs touching),
+// none of them wrong (0 false markers, barycenter ≤ 0.4 px). Run with
 // --gtest_also_run_disabled_tests to reproduce the figures.
 TEST(RenderedViews, DISABLED_Bifurcated20) {
   for (const View& v : {View{"bifurcated-28-20", 2.0, -2.0, 3000.0, 0.5, 1}, View{"bifurcated-28-20", -2.0, -2.0, 3000.0, 0.5, 2},
