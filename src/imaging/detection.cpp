@@ -208,7 +208,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
                   params.end_band_fraction, r.sin_tilt, o);
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     const std::string inconsistent =
-        check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm);
+        check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,
+                             r.lumen_radius_mm);
     if (!inconsistent.empty()) {
       o = StentObservation{};
       o.stent_index = static_cast<int>(i);

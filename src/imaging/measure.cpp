@@ -177,9 +177,12 @@ void measure_stent(const std::vector<Vec2>& pixels, const std::vector<double>& w
 
 
 std::string check_against_device(const StentObservation& obs, const ExpectedStent& expected, double px_per_mm,
-                                 double sin_tilt, double wire_px) {
+                                 double sin_tilt, double wire_px, double lumen_radius_mm) {
   const double d_px = expected.diameter_mm * px_per_mm;
-  const double hi = 1.1 * d_px + wire_px, lo = 0.6 * d_px;
+  // The wall holds a deployed stent: it is no wider than the lumen (oversized, it takes the
+  // lumen's diameter), so the bound is the smaller of the two.
+  const double held_px = lumen_radius_mm > 0.0 ? std::min(d_px, 2.0 * lumen_radius_mm * px_per_mm) : d_px;
+  const double hi = 1.1 * held_px + wire_px, lo = 0.6 * d_px;
   for (const bool distal : {false, true}) {
     const double d = distal ? obs.distal_diameter_px : obs.proximal_diameter_px;
     if (d > hi || d < lo)

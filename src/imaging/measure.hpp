@@ -59,8 +59,10 @@ double end_width(const std::vector<Vec2>& points, const Vec2& axis, double end_b
 /// 10–30 %: a ring squeezed to 60 % is not deployed). Hull extent along the axis: at most
 /// (strut · cos α + D · sin α) × `px_per_mm` × 1.1 + two wire widths, α the tilt
 /// (`sin_tilt`), strut = sqrt(h² + (πD/8)²), the longest a Z strut of a ring with ≥ 4 peaks
-/// can be — the height a radially compressed ring grows to.
+/// can be — the height a radially compressed ring grows to. With `lumen_radius_mm` > 0 (the
+/// widest lumen over the stent, mm) the upper diameter bound uses min(D, 2 · lumen radius):
+/// the wall holds the deployed stent.
 std::string check_against_device(const StentObservation& obs, const ExpectedStent& expected, double px_per_mm,
-                                 double sin_tilt, double wire_px);
+                                 double sin_tilt, double wire_px, double lumen_radius_mm = 0.0);
 
 }  // namespace evar::imaging

@@ -166,7 +166,8 @@ constexpr double kRecentreWindowMm = 8.0;
 // `lo`, `hi`, `lat`: the wire pixels' candidate arc lengths and signed offsets on this line
 // (parameterise); `radius_mm` caps the move where the line has no lumen radii.
 void recentre_path(ProjectedPath& path, const std::vector<float>& lo, const std::vector<float>& hi,
-                   const std::vector<float>& lat, const std::vector<char>& use, double radius_mm) {
+                   const std::vector<float>& lat, const std::vector<char>& use, double radius_mm,
+                   bool route_arc) {
   std::vector<std::pair<float, float>> by_s;  // (foot arc length, signed offset px)
   for (std::size_t k = 0; k < use.size(); ++k)
     if (use[k]) by_s.emplace_back(0.5f * (lo[k] + hi[k]), lat[k]);
@@ -212,6 +213,7 @@ void recentre_path(ProjectedPath& path, const std::vector<float>& lo, const std:
     if (!std::isnan(offset[i])) last = static_cast<int>(i);
     else offset[i] = offset[static_cast<std::size_t>(last)];
   std::vector<Vec2> moved(n);
+  std::vector<double> route_ds(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     double acc = 0.0, wsum = 0.0;
     const double sigma = 0.5 * kRecentreWindowMm;
@@ -228,6 +230,20 @@ void recentre_path(ProjectedPath& path, const std::vector<float>& lo, const std:
     // i.e. along (−d_y, d_x).
     moved[i] = path.points_px[i] + (acc / wsum) * normal;
   }
+  // The moved line is the device's route: its arc length is the route's, not the lumen's
+  // (across a sac the device is shorter than the lumen's wiggling centerline, and the fit's
+  // spacing is the device's). Each segment keeps the lumen's depth change (the view cannot
+  // see the route's) and takes the moved line's in-plane length.
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double ds = path.arc_mm[i + 1] - path.arc_mm[i];
+    const double k = 0.5 * (path.px_per_mm[i] + path.px_per_mm[i + 1]);
+    const double in_plane = (path.points_px[i + 1] - path.points_px[i]).norm() / k;
+    const double depth2 = std::max(0.0, ds * ds - in_plane * in_plane);
+    const double moved_len = (moved[i + 1] - moved[i]).norm() / k;
+    route_ds[i] = std::sqrt(moved_len * moved_len + depth2);
+  }
+  if (route_arc)
+    for (std::size_t i = 0; i + 1 < n; ++i) path.arc_mm[i + 1] = path.arc_mm[i] + std::max(1e-6, route_ds[i]);
   path.points_px = std::move(moved);
 }
 
@@ -346,6 +362,48 @@ FitResult fit_chain(const Chain& c, const DetectionContext& ctx, const Profile& 
   return rigid_search(c, ctx, prof, path, params, 0.5 * masses[masses.size() / 2], vis_lo, vis_hi);
 }
 
+// Deployed rings of a single-branch device touch in projection (compressed, they grow
+// taller; the fabric keeps their spacing the device's to ~0.2 mm): there are no gaps for the
+// template to find, and its gap term then pulls the gaps onto whatever density minima the
+// rings' own struts make (tube seed 1: 3 mm off). What is seen without ambiguity is where the
+// device's wire begins and ends along its route. The device's extent — from half a spacing
+// before the first ring's centre to half a spacing past the last one's, scale 1 — is slid
+// along the profile; the score (wire inside − wire outside, visible part) is flat while the
+// extent holds all the wire, and the centre of that plateau (or the peak, if the rings reach
+// past it) puts the rings. Empty when the plateau is wider than half a spacing or an end is
+// outside the visible line (nothing then pins the device).
+std::vector<double> span_fit(const Chain& c, const DetectionContext& ctx, const Profile& prof, double vis_lo,
+                             double vis_hi) {
+  auto pos = [&](std::size_t i) { return ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm; };
+  const std::size_t n = c.stents.size();
+  if (n < 2) return {};
+  const double first_gap = pos(1) - pos(0), last_gap = pos(n - 1) - pos(n - 2);
+  const double ext_lo = -0.5 * first_gap, ext_hi = pos(n - 1) - pos(0) + 0.5 * last_gap;
+  const double total = prof.mass(vis_lo, vis_hi);
+  if (!(total > 0.0)) return {};
+  std::vector<std::pair<double, double>> scores;  // (first centre, score)
+  double best = -std::numeric_limits<double>::infinity();
+  for (double c0 = vis_lo - ext_lo; c0 + ext_hi <= vis_hi; c0 += kBinMm) {
+    const double score = 2.0 * prof.mass(c0 + ext_lo, c0 + ext_hi) - total;
+    scores.emplace_back(c0, score);
+    best = std::max(best, score);
+  }
+  if (scores.empty()) return {};
+  // Plateau: within 0.5 % of the wire of the best (a few noise pixels per bin).
+  const double tol = 0.005 * total;
+  std::size_t at = 0;
+  while (scores[at].second < best) ++at;
+  std::size_t a = at, b = at;
+  while (a > 0 && scores[a - 1].second >= best - tol) --a;
+  while (b + 1 < scores.size() && scores[b + 1].second >= best - tol) ++b;
+  if (a == 0 || b + 1 == scores.size()) return {};  // an end at the visible line's end
+  if (scores[b].first - scores[a].first > 0.5 * std::min(first_gap, last_gap)) return {};
+  const double c0 = 0.5 * (scores[a].first + scores[b].first);
+  std::vector<double> centers;
+  for (std::size_t i = 0; i < n; ++i) centers.push_back(c0 + pos(i) - pos(0));
+  return centers;
+}
+
 // The whole chain (main body + leg) fits ambiguously, e.g. when the deployed spacing of the
 // legs is not the device's: the main body alone is fitted, and if that is unambiguous, the
 // leg alone on the profile beyond the main body's fitted end (its wire removed from the
@@ -411,6 +469,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   const std::size_t n_stents = ctx.stents.size();
   const std::size_t n_paths = ctx.paths.size();
   std::vector<StentRegion> regions(n_stents);
+  const bool single_branch = ctx.branches.size() == 1;
 
   std::vector<int> pixels;
   for (std::size_t g = 0; g < map.wire.size(); ++g)
@@ -439,7 +498,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         for (std::size_t q = 0; q < n_paths; ++q) dmin = std::min(dmin, d[q][k]);
         use[k] = d[p][k] <= reach_px && d[p][k] <= dmin + tie_px;
       }
-      recentre_path(ctx.paths[p], s_lo[p], s_hi[p], lateral[p], use, max_radius_mm);
+      recentre_path(ctx.paths[p], s_lo[p], s_hi[p], lateral[p], use, max_radius_mm, single_branch);
     }
   }
   parameterise_all();
@@ -539,6 +598,14 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       for (std::size_t i = 0; i < m; ++i)
         c.center_mm.push_back(ctx.paths[static_cast<std::size_t>(c.path)].arc_mm.front() +
                               ctx.stents[static_cast<std::size_t>(c.stents[i])].position_mm);
+    }
+    if (single_branch) {
+      const std::vector<double> spanned = span_fit(c, ctx, prof, vis_lo[static_cast<std::size_t>(c.path)],
+                                                   vis_hi[static_cast<std::size_t>(c.path)]);
+      if (spanned.size() == m) {
+        c.center_mm = spanned;
+        c.ambiguous = false;
+      }
     }
     c.stent_ambiguous.assign(m, c.ambiguous ? 1 : 0);
     if (c.ambiguous && c.center_mm.size() == m) refit_parts(c, ctx, prof, params, vis_lo[static_cast<std::size_t>(c.path)],
@@ -676,6 +743,27 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     if (owner[k] >= 0 && owner[k] != it->second && !(firm[k] && neighbours_on_a_branch)) owner[k] = it->second;
     else if (owner[k] < 0) owner[k] = it->second;
   }
+  // A stent's wire lies on its cylinder: a pixel farther across its line than the stent's
+  // own radius (+10 % for the route's recentring error and a wire's width) is not its wire
+  // (a neighbour's protruding side, clutter): it is left unassigned. Single-branch devices
+  // only: on a bifurcated one the wire so trimmed is what tells the diameter check that a
+  // region holds the other leg's wire (low-dose seed 3: 12 % of stent 4 on other wires).
+  if (single_branch) {
+    std::vector<int> stent_path(n_stents, -1);
+    for (const Chain& c : chains)
+      for (const int st : c.stents)
+        if (stent_path[static_cast<std::size_t>(st)] < 0) stent_path[static_cast<std::size_t>(st)] = c.path;
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      if (owner[k] < 0) continue;
+      const auto& st = ctx.stents[static_cast<std::size_t>(owner[k])];
+      const std::size_t p = static_cast<std::size_t>(stent_path[static_cast<std::size_t>(owner[k])]);
+      const double mid = 0.5 * (s_lo[p][k] + s_hi[p][k]);
+      double k_ppm = 0.0;
+      path_point_at(ctx.paths[p], mid, &k_ppm);
+      const double limit = 1.1 * 0.5 * st.diameter_mm * k_ppm + std::max(1.0, ctx.wire_diameter_mm * k_ppm) + 1.0;
+      if (std::abs(lateral[p][k]) > limit) owner[k] = -1;
+    }
+  }
   for (std::size_t k = 0; k < pixels.size(); ++k)
     if (owner[k] >= 0) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
   // Pixels labelled by wire continuity only (either candidate possible) inside a wire
@@ -729,6 +817,12 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       // Projected length = h · ppm · cos α for a line tilted out of the image plane by α.
       const double cos_a = std::clamp((b - a).norm() / (h * r.px_per_mm), 0.0, 1.0);
       r.sin_tilt = std::sqrt(1.0 - cos_a * cos_a);
+      // The widest lumen over the stent's height (with the line points bracketing it).
+      for (std::size_t j = 0; j < path.radius_mm.size(); ++j) {
+        const bool before = j + 1 < path.arc_mm.size() && path.arc_mm[j + 1] < c.center_mm[i] - 0.5 * h;
+        const bool after = j > 0 && path.arc_mm[j - 1] > c.center_mm[i] + 0.5 * h;
+        if (!before && !after) r.lumen_radius_mm = std::max(r.lumen_radius_mm, path.radius_mm[j]);
+      }
       if (c.stent_ambiguous[i])
         r.reason = cat("the device's position along centerline line ", c.path,
                        " is ambiguous (template fit score ", fmt(c.score, 0), ", runner-up ",

@@ -34,6 +34,7 @@ struct StentRegion {
   Vec2 axis_prior_px = Vec2::UnitY();  ///< projected centerline direction over the stent
   double px_per_mm = 0.0;    ///< image scale at the stent
   double sin_tilt = 0.0;     ///< sine of the centerline's angle out of the image plane there
+  double lumen_radius_mm = 0.0;  ///< widest lumen radius over the stent's fitted height, mm (0 = unknown)
 };
 
 /// One region per expected stent (device order).
