@@ -256,6 +256,7 @@ struct Chain {
   std::vector<char> stent_ambiguous;  // per stent (refit_parts may clear the main body's or a leg's)
   std::vector<double> center_mm, boundary_mm, boundary_density;  // boundary i: between i, i+1
   double low_mm = 0.0, high_mm = 0.0;
+  bool spanned = false;  // placed by span_fit (a single-branch device's touching rings)
 };
 
 // A fitted chain: the score, the barycenter arc length of each stent, and the best score
@@ -443,6 +444,18 @@ void refit_parts(Chain& c, const DetectionContext& ctx, const Profile& prof, con
   }
 }
 
+// Lumen radius of `path` at arc length `s_mm` (linear between points), mm; `fallback` when
+// the line has none.
+double lumen_radius_at(const ProjectedPath& path, double s_mm, double fallback) {
+  if (path.radius_mm.empty()) return fallback;
+  const auto& a = path.arc_mm;
+  const auto it = std::upper_bound(a.begin(), a.end(), s_mm);
+  const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - a.begin()), 1, a.size() - 1) - 1;
+  const double len = a[i + 1] - a[i];
+  const double t = len > 0.0 ? std::clamp((s_mm - a[i]) / len, 0.0, 1.0) : 0.0;
+  return path.radius_mm[i] + t * (path.radius_mm[i + 1] - path.radius_mm[i]);
+}
+
 std::string fmt(double x, int digits = 1) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
@@ -605,6 +618,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       if (spanned.size() == m) {
         c.center_mm = spanned;
         c.ambiguous = false;
+        c.spanned = true;
       }
     }
     c.stent_ambiguous.assign(m, c.ambiguous ? 1 : 0);
@@ -614,6 +628,17 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     c.boundary_mm = locate_boundaries(c, ctx, smooth);
     c.low_mm = c.center_mm.front() - height(0);  // half a height of margin past each end
     c.high_mm = c.center_mm.back() + height(m - 1);
+    if (c.spanned) {
+      // The end rings' centres are known from the device's span, and a Z-ring grows (when
+      // compressed) at most to its strut's length, sqrt(h² + (πD/8)²) for ≥ 4 peaks: wire
+      // farther past the ends is not the device's (vertebral pedicles' rims beyond it).
+      auto half_reach = [&](std::size_t i) {
+        const auto& st = ctx.stents[static_cast<std::size_t>(c.stents[i])];
+        return 0.5 * std::hypot(st.height_mm, M_PI * st.diameter_mm / 8.0) + ctx.wire_diameter_mm;
+      };
+      c.low_mm = c.center_mm.front() - half_reach(0);
+      c.high_mm = c.center_mm.back() + half_reach(m - 1);
+    }
   }
 
   // The resolved profile of a chain: every assigned pixel once, at the one of its two
@@ -744,15 +769,23 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     else if (owner[k] < 0) owner[k] = it->second;
   }
   // A stent's wire lies on its cylinder: a pixel farther across its line than the stent's
-  // own radius (+10 % for the route's recentring error and a wire's width) is not its wire
-  // (a neighbour's protruding side, clutter): it is left unassigned. Single-branch devices
-  // only: on a bifurcated one the wire so trimmed is what tells the diameter check that a
+  // radius held by the wall (the smaller of its own and the lumen's there; +10 % for the
+  // route's recentring error, + a wire's width) or past the device's ends is not its wire
+  // (a neighbour's protruding side, clutter): it is left out of the stent's pixels — but it
+  // stays in `owner` for the statuses below, which must still see the wire that joins
+  // neighbours (tube seed 1: trimmed, stent 1 looked separable with 7 % of other wires).
+  // Single-branch devices only: on a bifurcated one the wire so trimmed is what tells the diameter check that a
   // region holds the other leg's wire (low-dose seed 3: 12 % of stent 4 on other wires).
+  std::vector<char> off_stent(pixels.size(), 0);
   if (single_branch) {
     std::vector<int> stent_path(n_stents, -1);
+    std::vector<const Chain*> stent_chain(n_stents, nullptr);
     for (const Chain& c : chains)
       for (const int st : c.stents)
-        if (stent_path[static_cast<std::size_t>(st)] < 0) stent_path[static_cast<std::size_t>(st)] = c.path;
+        if (stent_path[static_cast<std::size_t>(st)] < 0) {
+          stent_path[static_cast<std::size_t>(st)] = c.path;
+          stent_chain[static_cast<std::size_t>(st)] = &c;
+        }
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       if (owner[k] < 0) continue;
       const auto& st = ctx.stents[static_cast<std::size_t>(owner[k])];
@@ -760,12 +793,18 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       const double mid = 0.5 * (s_lo[p][k] + s_hi[p][k]);
       double k_ppm = 0.0;
       path_point_at(ctx.paths[p], mid, &k_ppm);
-      const double limit = 1.1 * 0.5 * st.diameter_mm * k_ppm + std::max(1.0, ctx.wire_diameter_mm * k_ppm) + 1.0;
-      if (std::abs(lateral[p][k]) > limit) owner[k] = -1;
+      // The wall holds the ring: no wider than the lumen there (its inscribed radius).
+      const double held_mm = std::min(0.5 * st.diameter_mm, lumen_radius_at(ctx.paths[p], mid, 0.5 * st.diameter_mm));
+      const double limit = 1.1 * held_mm * k_ppm + std::max(1.0, ctx.wire_diameter_mm * k_ppm) + 1.0;
+      // Past the device's ends (both candidates): given by a component's vote only, e.g. a
+      // pedicle's rim touching the first ring's apex.
+      const Chain& c = *stent_chain[static_cast<std::size_t>(owner[k])];
+      const bool beyond = std::max(s_lo[p][k], s_hi[p][k]) < c.low_mm || std::min(s_lo[p][k], s_hi[p][k]) >= c.high_mm;
+      if (std::abs(lateral[p][k]) > limit || beyond) off_stent[k] = 1;
     }
   }
   for (std::size_t k = 0; k < pixels.size(); ++k)
-    if (owner[k] >= 0) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
+    if (owner[k] >= 0 && !off_stent[k]) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
   // Pixels labelled by wire continuity only (either candidate possible) inside a wire
   // component shared with another stent: there the continuity may have crossed from one
   // ring into the other. In a component of its own the continuity is the ring itself.
