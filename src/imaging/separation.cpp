@@ -803,6 +803,45 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       if (std::abs(lateral[p][k]) > limit || beyond) off_stent[k] = 1;
     }
   }
+  // Islands: the arc-length boundary between neighbours is straight across the line, but a
+  // ring tilted on its own crosses it with its apex row, and that apex's pixels get the
+  // neighbour's label although they touch only the ring's own wire. A piece of one label
+  // (8-connected) that touches exactly one other label and holds under a fifth of its
+  // label's pixels (a ring's body is one piece holding most of them) goes to that label.
+  // Before the statuses, which then see the corrected wire (fenestrated seed 2: 5.6 -> 0.8 px).
+  if (single_branch) {
+    std::vector<int> index_of(map.wire.size(), -1);
+    for (std::size_t k = 0; k < pixels.size(); ++k) index_of[static_cast<std::size_t>(pixels[k])] = static_cast<int>(k);
+    std::vector<int> per_stent(n_stents, 0);
+    for (std::size_t k = 0; k < pixels.size(); ++k)
+      if (owner[k] >= 0) ++per_stent[static_cast<std::size_t>(owner[k])];
+    std::vector<char> seen(pixels.size(), 0);
+    std::vector<int> piece, stack;
+    for (std::size_t k0 = 0; k0 < pixels.size(); ++k0) {
+      if (owner[k0] < 0 || seen[k0]) continue;
+      const int lab = owner[k0];
+      piece.clear();
+      stack.assign(1, static_cast<int>(k0));
+      seen[k0] = 1;
+      std::map<int, int> touching;
+      while (!stack.empty()) {
+        const int k = stack.back();
+        stack.pop_back();
+        piece.push_back(k);
+        const int u = pixels[static_cast<std::size_t>(k)] % map.width, v = pixels[static_cast<std::size_t>(k)] / map.width;
+        for (int dv = -1; dv <= 1; ++dv)
+          for (int du = -1; du <= 1; ++du) {
+            if ((du == 0 && dv == 0) || u + du < 0 || v + dv < 0 || u + du >= map.width || v + dv >= map.height) continue;
+            const int j = index_of[static_cast<std::size_t>(u + du + map.width * (v + dv))];
+            if (j < 0 || owner[static_cast<std::size_t>(j)] < 0) continue;
+            if (owner[static_cast<std::size_t>(j)] != lab) { ++touching[owner[static_cast<std::size_t>(j)]]; continue; }
+            if (!seen[static_cast<std::size_t>(j)]) { seen[static_cast<std::size_t>(j)] = 1; stack.push_back(j); }
+          }
+      }
+      if (touching.size() == 1 && piece.size() < 0.2 * per_stent[static_cast<std::size_t>(lab)])
+        for (int k : piece) owner[static_cast<std::size_t>(k)] = touching.begin()->first;
+    }
+  }
   for (std::size_t k = 0; k < pixels.size(); ++k)
     if (owner[k] >= 0 && !off_stent[k]) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
   // Pixels labelled by wire continuity only (either candidate possible) inside a wire

@@ -157,8 +157,11 @@ TEST(DetectStents, RingsCrossingInProjectionAreRightOrReported) {
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (obs[i].observed)
       EXPECT_LT((obs[i].barycenter_px - sc.stents[i].center_px).norm(), barycenter_tolerance_px(sc.stents[i], sc.px_per_mm));
-    else
-      EXPECT_NE(obs[i].reason.find("overlaps a neighbour"), std::string::npos) << obs[i].reason;
+    else  // the crossing itself, or wire joined to a neighbour refused for it (once a
+          // ring's crossing pieces go back to it, one of the two may be the one overlapping)
+      EXPECT_TRUE(obs[i].reason.find("overlaps a neighbour") != std::string::npos ||
+                  obs[i].reason.find("cannot be separated") != std::string::npos)
+          << obs[i].reason;
   }
 }
 
