@@ -662,6 +662,10 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
 
   // Two passes: the boundaries from the two-candidate profile (where a tilted ring's
   // wrong candidates smear into the gaps), then from the resolved profile.
+  // Wire-map pixel -> index into `pixels`, for the walks along the wire below (one buffer:
+  // a full-size allocation per walk cost page faults worth ~50 ms per view on this VM).
+  std::vector<int> index_of(map.wire.size(), -1);
+  for (std::size_t k = 0; k < pixels.size(); ++k) index_of[static_cast<std::size_t>(pixels[k])] = static_cast<int>(k);
   std::vector<int> owner(pixels.size(), -1);
   std::vector<std::pair<int, int>> ambiguous(pixels.size(), {-1, -1});
   std::vector<char> firm(pixels.size(), 0);  // both candidates on the owner's interval
@@ -699,8 +703,6 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // (breadth-first over 8-connected wire pixels, among their two candidates): a ring's
   // wire is continuous, so its front arc keeps its label through its neighbour's back arc.
   {
-    std::vector<int> index_of(map.wire.size(), -1);
-    for (std::size_t k = 0; k < pixels.size(); ++k) index_of[static_cast<std::size_t>(pixels[k])] = static_cast<int>(k);
     std::vector<int> frontier;
     for (std::size_t k = 0; k < pixels.size(); ++k)
       if (owner[k] >= 0) frontier.push_back(static_cast<int>(k));
@@ -810,8 +812,6 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // label's pixels (a ring's body is one piece holding most of them) goes to that label.
   // Before the statuses, which then see the corrected wire (fenestrated seed 2: 5.6 -> 0.8 px).
   if (single_branch) {
-    std::vector<int> index_of(map.wire.size(), -1);
-    for (std::size_t k = 0; k < pixels.size(); ++k) index_of[static_cast<std::size_t>(pixels[k])] = static_cast<int>(k);
     std::vector<int> per_stent(n_stents, 0);
     for (std::size_t k = 0; k < pixels.size(); ++k)
       if (owner[k] >= 0) ++per_stent[static_cast<std::size_t>(owner[k])];
