@@ -251,8 +251,11 @@ TEST_P(PhantomCaseDetection, ObservedStentsAreTheRightOnesAndTheOthersSayWhy) {
 // The issue's accuracy figures on the observed stents: barycenter within 1 px on average,
 // apparent diameters within 3 %, ≥ 95 % of the markers of the observed stents within 1 px
 // (markers of a stent reported not observed have no hull to be assigned to).
-// KNOWN TO FAIL on part of the cases (docs/imaging.md, "Open problems": deployed rings whose
-// sides overlap their neighbours' in projection lend them side wires, up to 19 % on d_p/d_d).
+// KNOWN TO FAIL on part of the cases (docs/imaging.md, "Open problems": at 34ffc77 it passes
+// on tube s2 and s3 and on the cases with no stent observed; fenestrated s1/s3 and tube s1
+// have observed rings 5–10 px off, up to 20 % on d_p/d_d — clutter beside a ring inside the
+// lumen's radius, a neighbour's side wires; fenestrated s2 (4.6 %) and low-dose s1 (3.1 %)
+// miss 3 % on one diameter).
 TEST_P(PhantomCaseDetection, DISABLED_ObservedStentsMeetTheIssueAccuracy) {
   const CaseFigures f = evaluate(GetParam());
   std::printf("%s\n", f.row.c_str());
