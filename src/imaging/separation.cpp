@@ -464,6 +464,85 @@ std::string fmt(double x, int digits = 1) {
   return os.str();
 }
 
+// Wire density between rings i and i+1 of a single-branch chain, measured along a boundary
+// fitted in the image rather than straight across the line: a ring tilted on its own has
+// its apex row tilted too, so the straight boundary crosses its apices although the rings
+// are visibly apart. Each ring's apex row is a line s = a + b·lateral fitted to the
+// extreme arc lengths of its wire per lateral bin (ring i: the largest, ring i+1: the
+// smallest), refitted to the points on the far side of the first fit (the apices, not the
+// struts between them); the boundary is the mean of the two rows. The density is the wire
+// of the two rings within a thin band along it, relative to the rings' own density (the
+// same scale as the straight split's): apex rows that interleave put wire of both rings in
+// the band and are still refused. Replaces `c.boundary_density[i]` where it is lower.
+void fitted_gap_densities(Chain& c, const DetectionContext& ctx, const Profile& resolved,
+                          const std::vector<int>& owner, const std::vector<std::vector<char>>& candidate,
+                          const std::vector<std::vector<float>>& s_lo, const std::vector<std::vector<float>>& s_hi,
+                          const std::vector<std::vector<float>>& lateral) {
+  const std::size_t p = static_cast<std::size_t>(c.path);
+  for (std::size_t i = 0; i + 1 < c.stents.size(); ++i) {
+    const int sa = c.stents[i], sb = c.stents[i + 1];
+    double ppm = 0.0;
+    path_point_at(ctx.paths[p], c.boundary_mm[i], &ppm);
+    if (!(ppm > 0.0)) continue;
+    const double bin_px = ppm;  // lateral bins of 1 mm: a few pixels of one strut each
+    const double r_mm = 0.5 * std::max(ctx.stents[static_cast<std::size_t>(sa)].diameter_mm,
+                                       ctx.stents[static_cast<std::size_t>(sb)].diameter_mm);
+    const int nb = 2 * static_cast<int>(std::ceil(1.2 * r_mm)) + 1, half = nb / 2;
+    std::vector<double> top(static_cast<std::size_t>(nb), -kFar), bottom(static_cast<std::size_t>(nb), kFar);
+    auto resolved_s = [&](std::size_t k, double mid) -> double {
+      return std::abs(s_lo[p][k] - mid) <= std::abs(s_hi[p][k] - mid) ? s_lo[p][k] : s_hi[p][k];
+    };
+    const double ca = c.center_mm[i], cb = c.center_mm[i + 1];
+    auto lat_bin = [&](std::size_t k) { return static_cast<int>(std::lround(lateral[p][k] / bin_px)) + half; };
+    for (std::size_t k = 0; k < owner.size(); ++k) {
+      if (!candidate[p][k] || (owner[k] != sa && owner[k] != sb)) continue;
+      const int b = lat_bin(k);
+      if (b < 0 || b >= nb) continue;
+      if (owner[k] == sa) top[static_cast<std::size_t>(b)] = std::max(top[static_cast<std::size_t>(b)], resolved_s(k, ca));
+      else bottom[static_cast<std::size_t>(b)] = std::min(bottom[static_cast<std::size_t>(b)], resolved_s(k, cb));
+    }
+    // Least-squares line s = a + b·x through the given rows' points; `side` > 0 keeps,
+    // on the refit, the points above the first line (ring i's apices), < 0 below.
+    auto fit_row = [&](const std::vector<double>& row, int side, double& a, double& b) {
+      bool ok = false;
+      for (int pass = 0; pass < 2; ++pass) {
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (int j = 0; j < nb; ++j) {
+          const double y = row[static_cast<std::size_t>(j)];
+          if (!std::isfinite(y)) continue;
+          const double x = (j - half) * bin_px;
+          if (pass == 1 && side * (y - (a + b * x)) < 0.0) continue;
+          n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
+        }
+        const double det = n * sxx - sx * sx;
+        if (n < 3 || std::abs(det) < 1e-9) return ok;
+        b = (n * sxy - sx * sy) / det;
+        a = (sy - b * sx) / n;
+        ok = true;
+      }
+      return ok;
+    };
+    double aa = 0, ba = 0, ab = 0, bb = 0;
+    if (!fit_row(top, +1, aa, ba) || !fit_row(bottom, -1, ab, bb)) continue;
+    const double a0 = 0.5 * (aa + ab), b0 = 0.5 * (ba + bb);
+    // Band ±0.5 mm: the straight split's Gaussian (σ = 0.5 mm) spans about the same.
+    const double band_mm = 0.5;
+    double in_band = 0.0;
+    for (std::size_t k = 0; k < owner.size(); ++k) {
+      if (!candidate[p][k] || (owner[k] != sa && owner[k] != sb)) continue;
+      const double s = resolved_s(k, owner[k] == sa ? ca : cb);
+      if (std::abs(s - (a0 + b0 * lateral[p][k])) <= band_mm) in_band += 1.0;
+    }
+    const double ha = ctx.stents[static_cast<std::size_t>(sa)].height_mm;
+    const double hb = ctx.stents[static_cast<std::size_t>(sb)].height_mm;
+    const double own = (resolved.mass(ca - 0.5 * ha, ca + 0.5 * ha) + resolved.mass(cb - 0.5 * hb, cb + 0.5 * hb)) /
+                       ((ha + hb) / kBinMm);
+    if (!(own > 0.0)) continue;
+    const double density = in_band / (2.0 * band_mm / kBinMm) / own;
+    c.boundary_density[i] = std::min(c.boundary_density[i], density);
+  }
+}
+
 }  // namespace
 
 Vec2 path_point_at(const ProjectedPath& path, double s_mm, double* px_per_mm) {
@@ -875,6 +954,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
                          ((ha + hb) / kBinMm);
       c.boundary_density.push_back(own > 0.0 ? smooth.at(c.boundary_mm[i]) / own : 0.0);
     }
+    if (single_branch) fitted_gap_densities(c, ctx, resolved, owner, candidate, s_lo, s_hi, lateral);
   }
 
   // --- per-stent geometry priors and statuses.
