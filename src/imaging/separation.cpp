@@ -471,9 +471,11 @@ std::string fmt(double x, int digits = 1) {
 // extreme arc lengths of its wire per lateral bin (ring i: the largest, ring i+1: the
 // smallest), refitted to the points on the far side of the first fit (the apices, not the
 // struts between them); the boundary is the mean of the two rows. The density is the wire
-// of the two rings within a thin band along it, relative to the rings' own density (the
-// same scale as the straight split's): apex rows that interleave put wire of both rings in
-// the band and are still refused. Replaces `c.boundary_density[i]` where it is lower.
+// of *both* rings within a thin band along it (twice the smaller ring's count: one ring's
+// apex tips alone reaching the band are that ring protruding, not two rings meeting),
+// relative to the rings' own density (the same scale as the straight split's): apex rows
+// that interleave put wire of both rings in the band and are still refused. Replaces
+// `c.boundary_density[i]` where it is lower.
 void fitted_gap_densities(Chain& c, const DetectionContext& ctx, const Profile& resolved,
                           const std::vector<int>& owner, const std::vector<std::vector<char>>& candidate,
                           const std::vector<std::vector<float>>& s_lo, const std::vector<std::vector<float>>& s_hi,
@@ -527,12 +529,13 @@ void fitted_gap_densities(Chain& c, const DetectionContext& ctx, const Profile& 
     const double a0 = 0.5 * (aa + ab), b0 = 0.5 * (ba + bb);
     // Band ±0.5 mm: the straight split's Gaussian (σ = 0.5 mm) spans about the same.
     const double band_mm = 0.5;
-    double in_band = 0.0;
+    double in_a = 0.0, in_b = 0.0;
     for (std::size_t k = 0; k < owner.size(); ++k) {
       if (!candidate[p][k] || (owner[k] != sa && owner[k] != sb)) continue;
       const double s = resolved_s(k, owner[k] == sa ? ca : cb);
-      if (std::abs(s - (a0 + b0 * lateral[p][k])) <= band_mm) in_band += 1.0;
+      if (std::abs(s - (a0 + b0 * lateral[p][k])) <= band_mm) (owner[k] == sa ? in_a : in_b) += 1.0;
     }
+    const double in_band = 2.0 * std::min(in_a, in_b);
     const double ha = ctx.stents[static_cast<std::size_t>(sa)].height_mm;
     const double hb = ctx.stents[static_cast<std::size_t>(sb)].height_mm;
     const double own = (resolved.mass(ca - 0.5 * ha, ca + 0.5 * ha) + resolved.mass(cb - 0.5 * hb, cb + 0.5 * hb)) /
