@@ -1,6 +1,7 @@
 #include "imaging/separation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -546,6 +547,44 @@ void fitted_gap_densities(Chain& c, const DetectionContext& ctx, const Profile& 
   }
 }
 
+// A wire piece beside a ring: a separate wire component (its part on the stent) lying wholly
+// farther across the line, on one side, than all the rest of the stent's wire. A ring's own
+// pieces overlap its others' lateral range (its side wall is where its struts turn, and those
+// reach it); a vertebral pedicle's oval rim just outside the ring's wall, given to the ring by
+// its arc length, does not (tube seed 1's distal ring: 113 px there, 7 px off, d 20 % wide).
+// Under a fifth of the stent's pixels only (a ring's body is not beside itself). Left out of
+// the stent's pixels like the radius trim's (`off_stent`); the statuses still see it.
+void trim_pieces_beside(const Chain& c, const WireMap& map, const std::vector<int>& owner,
+                        const std::vector<float>& lateral, const std::vector<int>& pixels,
+                        std::vector<char>& off_stent) {
+  for (const int st : c.stents) {
+    std::map<int, std::array<double, 3>> pieces;  // component -> {pixels, min lateral, max lateral}
+    int total = 0;
+    for (std::size_t k = 0; k < owner.size(); ++k) {
+      if (owner[k] != st || off_stent[k]) continue;
+      auto& a = pieces.try_emplace(map.component[static_cast<std::size_t>(pixels[k])],
+                                   std::array<double, 3>{0.0, kFar, -kFar}).first->second;
+      a[0] += 1.0;
+      a[1] = std::min<double>(a[1], lateral[k]);
+      a[2] = std::max<double>(a[2], lateral[k]);
+      ++total;
+    }
+    if (pieces.size() < 2) continue;
+    std::vector<int> beside;
+    for (const auto& [comp, a] : pieces) {
+      if (a[0] >= 0.2 * total) continue;
+      double lo = kFar, hi = -kFar;
+      for (const auto& [other, b] : pieces)
+        if (other != comp) { lo = std::min(lo, b[1]); hi = std::max(hi, b[2]); }
+      if (a[1] > hi || a[2] < lo) beside.push_back(comp);
+    }
+    for (std::size_t k = 0; k < owner.size(); ++k)
+      if (owner[k] == st &&
+          std::find(beside.begin(), beside.end(), map.component[static_cast<std::size_t>(pixels[k])]) != beside.end())
+        off_stent[k] = 1;
+  }
+}
+
 }  // namespace
 
 Vec2 path_point_at(const ProjectedPath& path, double s_mm, double* px_per_mm) {
@@ -924,6 +963,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         for (int k : piece) owner[static_cast<std::size_t>(k)] = touching.begin()->first;
     }
   }
+  if (single_branch) trim_pieces_beside(chains.front(), map, owner, lateral[static_cast<std::size_t>(chains.front().path)], pixels, off_stent);
   for (std::size_t k = 0; k < pixels.size(); ++k)
     if (owner[k] >= 0 && !off_stent[k]) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
   // Pixels labelled by wire continuity only (either candidate possible) inside a wire
