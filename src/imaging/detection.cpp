@@ -207,9 +207,25 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     measure_stent(o.wire_pixels_px, weights, r.axis_prior_px, ctx.wire_diameter_mm * r.px_per_mm,
                   params.end_band_fraction, r.sin_tilt, o);
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
-    const std::string inconsistent =
+    std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,
                              r.lumen_radius_mm);
+    // With the pieces beside the ring too: the device check sees all the wire it saw before
+    // they were set aside, so a neighbour's wire among them still refuses the stent.
+    if (inconsistent.empty() && !r.beside_pixels.empty()) {
+      StentObservation all = o;
+      std::vector<double> all_weights = weights;
+      for (int g : r.beside_pixels) {
+        const Vec2 p(g % view.width, g / view.width);
+        if (on_marker(p)) continue;
+        all.wire_pixels_px.push_back(p);
+        all_weights.push_back(map.vesselness[static_cast<std::size_t>(g)]);
+      }
+      measure_stent(all.wire_pixels_px, all_weights, r.axis_prior_px, ctx.wire_diameter_mm * r.px_per_mm,
+                    params.end_band_fraction, r.sin_tilt, all);
+      inconsistent = check_against_device(all, ctx.stents[i], r.px_per_mm, r.sin_tilt,
+                                          ctx.wire_diameter_mm * r.px_per_mm, r.lumen_radius_mm);
+    }
     if (!inconsistent.empty()) {
       o = StentObservation{};
       o.stent_index = static_cast<int>(i);

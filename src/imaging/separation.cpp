@@ -552,11 +552,14 @@ void fitted_gap_densities(Chain& c, const DetectionContext& ctx, const Profile& 
 // pieces overlap its others' lateral range (its side wall is where its struts turn, and those
 // reach it); a vertebral pedicle's oval rim just outside the ring's wall, given to the ring by
 // its arc length, does not (tube seed 1's distal ring: 113 px there, 7 px off, d 20 % wide).
+// "Wholly": overlapping the rest by less than a pixel (lateral offsets are of pixel centres;
+// fenestrated seed 3 ring 4's rim piece overlaps by 0.4 px, ring 1's own wall pieces by 1.7).
 // Under a fifth of the stent's pixels only (a ring's body is not beside itself). Left out of
-// the stent's pixels like the radius trim's (`off_stent`); the statuses still see it.
+// the stent's pixels like the radius trim's (`off_stent`); the statuses still see it, and
+// `beside_ring` marks it for the device check (detection.cpp).
 void trim_pieces_beside(const Chain& c, const WireMap& map, const std::vector<int>& owner,
                         const std::vector<float>& lateral, const std::vector<int>& pixels,
-                        std::vector<char>& off_stent) {
+                        std::vector<char>& off_stent, std::vector<char>& beside_ring) {
   for (const int st : c.stents) {
     std::map<int, std::array<double, 3>> pieces;  // component -> {pixels, min lateral, max lateral}
     int total = 0;
@@ -576,12 +579,12 @@ void trim_pieces_beside(const Chain& c, const WireMap& map, const std::vector<in
       double lo = kFar, hi = -kFar;
       for (const auto& [other, b] : pieces)
         if (other != comp) { lo = std::min(lo, b[1]); hi = std::max(hi, b[2]); }
-      if (a[1] > hi || a[2] < lo) beside.push_back(comp);
+      if (a[1] > hi - 1.0 || a[2] < lo + 1.0) beside.push_back(comp);
     }
     for (std::size_t k = 0; k < owner.size(); ++k)
       if (owner[k] == st &&
           std::find(beside.begin(), beside.end(), map.component[static_cast<std::size_t>(pixels[k])]) != beside.end())
-        off_stent[k] = 1;
+        off_stent[k] = beside_ring[k] = 1;
   }
 }
 
@@ -963,9 +966,15 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         for (int k : piece) owner[static_cast<std::size_t>(k)] = touching.begin()->first;
     }
   }
-  if (single_branch) trim_pieces_beside(chains.front(), map, owner, lateral[static_cast<std::size_t>(chains.front().path)], pixels, off_stent);
-  for (std::size_t k = 0; k < pixels.size(); ++k)
-    if (owner[k] >= 0 && !off_stent[k]) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
+  std::vector<char> beside_ring(pixels.size(), 0);
+  if (single_branch)
+    trim_pieces_beside(chains.front(), map, owner, lateral[static_cast<std::size_t>(chains.front().path)], pixels,
+                       off_stent, beside_ring);
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    if (owner[k] < 0) continue;
+    if (!off_stent[k]) regions[static_cast<std::size_t>(owner[k])].pixels.push_back(pixels[k]);
+    else if (beside_ring[k]) regions[static_cast<std::size_t>(owner[k])].beside_pixels.push_back(pixels[k]);
+  }
   // Pixels labelled by wire continuity only (either candidate possible) inside a wire
   // component shared with another stent: there the continuity may have crossed from one
   // ring into the other. In a component of its own the continuity is the ring itself.

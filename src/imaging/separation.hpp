@@ -26,6 +26,9 @@ namespace evar::imaging {
 
 struct StentRegion {
   std::vector<int> pixels;   ///< wire-map pixel indices (u + width·v)
+  /// Wire pieces beside the ring (trim_pieces_beside), left out of `pixels`: the device check
+  /// still sees them, so that a neighbour's wire in them keeps the stent refused as before.
+  std::vector<int> beside_pixels;
   std::string reason;        ///< "" = separable and found; else why not observed
   int path = -1;             ///< centerline line it was fitted on
   double s_center_mm = 0.0;  ///< fitted barycenter arc length along that line
