@@ -22,6 +22,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 namespace evar::io {
 namespace {
@@ -134,7 +135,6 @@ void write_vtp(const std::string& path, vtkPolyData* data) {
 
 TriangleMesh read_surface(const std::string& path) {
   const auto data = read_polydata(path, "triangle surface");
-  const vtkIdType n_points = data->GetNumberOfPoints();
   require(data->GetNumberOfStrips() == 0, path, ": expected triangles only, found ", data->GetNumberOfStrips(),
           " triangle strips");
   require(data->GetNumberOfLines() == 0, path, ": expected triangles only, found ", data->GetNumberOfLines(), " lines");
@@ -143,42 +143,14 @@ TriangleMesh read_surface(const std::string& path) {
   vtkCellArray* polys = data->GetPolys();
   require(polys && polys->GetNumberOfCells() > 0, path, ": expected a triangle surface, found no triangles");
 
-  TriangleMesh mesh;
-  mesh.vertices.resize(n_points, 3);
-  for (vtkIdType i = 0; i < n_points; ++i) {
-    double p[3];
-    data->GetPoint(i, p);
-    require(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]), path, ": point ", i,
-            " is not finite (", p[0], ", ", p[1], ", ", p[2], ")");
-    mesh.vertices.row(i) << p[0], p[1], p[2];
-  }
-  mesh.triangles.resize(polys->GetNumberOfCells(), 3);
-  auto ids = Ptr<vtkIdList>::New();
-  polys->InitTraversal();
-  for (Eigen::Index t = 0; polys->GetNextCell(ids); ++t) {
-    require(ids->GetNumberOfIds() == 3, path, ": expected triangles only, found polygon ", t, " with ",
-            ids->GetNumberOfIds(), " corners");
-    for (int k = 0; k < 3; ++k) mesh.triangles(t, k) = static_cast<int>(ids->GetId(k));
-  }
+  TriangleMesh mesh = detail::from_vtk(data, path);
   mesh.validate(path);
   return mesh;
 }
 
 void write_surface(const std::string& path, const TriangleMesh& mesh) {
   mesh.validate(path + " (surface to write)");
-  auto points = Ptr<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(mesh.num_vertices());
-  for (Eigen::Index i = 0; i < mesh.num_vertices(); ++i)
-    points->SetPoint(i, mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2));
-  auto polys = Ptr<vtkCellArray>::New();
-  for (Eigen::Index t = 0; t < mesh.num_triangles(); ++t) {
-    const vtkIdType tri[3] = {mesh.triangles(t, 0), mesh.triangles(t, 1), mesh.triangles(t, 2)};
-    polys->InsertNextCell(3, tri);
-  }
-  auto data = Ptr<vtkPolyData>::New();
-  data->SetPoints(points);
-  data->SetPolys(polys);
+  const auto data = detail::to_vtk(mesh);
 
   const std::string ext = extension(path);
   if (ext == ".vtp") return write_vtp(path, data);

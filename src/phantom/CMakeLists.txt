@@ -7,4 +7,4 @@ file(GLOB _phantom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 evar_add_module(phantom
   SOURCES ${_phantom_sources}
   PUBLIC_DEPS evar::core evar::carm evar::device evar::io evar::fem evar::geometry
-  PRIVATE_DEPS evar::vessel ${VTK_LIBRARIES} nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE_DEPS ${VTK_LIBRARIES} nlohmann_json::nlohmann_json TBB::tbb)

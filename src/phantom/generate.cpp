@@ -137,7 +137,7 @@ PhantomCase generate_case(const PhantomConfig& config) {
     std::vector<Vec3> wire;
     for (const io::TruthStent& s : c.truth.stents) wire.insert(wire.end(), s.points_mm.begin(), s.points_mm.end());
     if (view.isocenter_on_device)
-      c.carm = frame_points(c.carm, wire, view.fit_device ? view.fit_margin : 0.5,
+      c.carm = frame_points(c.carm, wire, view.fit_margin,
                             view.fit_device ? view.max_source_to_isocenter_mm : c.carm.source_to_isocenter_mm);
     log::info("phantom: view isocenter (", c.carm.isocenter_mm.x(), ", ", c.carm.isocenter_mm.y(), ", ",
               c.carm.isocenter_mm.z(), ") mm, source_to_isocenter ", c.carm.source_to_isocenter_mm, " mm");

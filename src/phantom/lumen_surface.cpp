@@ -17,7 +17,7 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "vessel/vtk_mesh.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 namespace evar::phantom {
 namespace {
@@ -102,7 +102,7 @@ void add_tube(Grid& g, const Tube& tube, double band, double fillet) {
 
 TriangleMesh to_mesh(vtkPolyData* poly) {
   // Flying edges + triangle filter + decimation give triangles only; from_vtk checks it.
-  TriangleMesh mesh = vessel::detail::from_vtk(poly, "phantom: lumen surface");
+  TriangleMesh mesh = io::detail::from_vtk(poly, "phantom: lumen surface");
   const Eigen::Index t = mesh.num_triangles();
   // Orientation: counter-clockwise from outside ⇔ positive enclosed volume.
   double volume6 = 0.0;

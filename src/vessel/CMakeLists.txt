@@ -8,4 +8,4 @@ file(GLOB _vessel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 evar_add_module(vessel
   SOURCES ${_vessel_sources}
   PUBLIC_DEPS evar::core
-  PRIVATE_DEPS ${VTK_LIBRARIES})
+  PRIVATE_DEPS evar::io ${VTK_LIBRARIES})

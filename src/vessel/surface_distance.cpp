@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "vessel/vtk_mesh.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 namespace evar::vessel {
 
@@ -16,7 +16,7 @@ struct SurfaceDistance::Impl {
 };
 
 SurfaceDistance::SurfaceDistance(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  impl_->poly = detail::to_vtk(mesh);
+  impl_->poly = io::detail::to_vtk(mesh);
   impl_->locator = vtkSmartPointer<vtkStaticCellLocator>::New();
   impl_->locator->SetDataSet(impl_->poly);
   impl_->locator->BuildLocator();

@@ -7,7 +7,7 @@
 #include <vtkWindowedSincPolyDataFilter.h>
 
 #include "core/error.hpp"
-#include "vessel/vtk_mesh.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 namespace evar::vessel {
 
@@ -30,7 +30,7 @@ TriangleMesh isosurface(const Image3D& field, double level) {
   fe->ComputeGradientsOff();
   fe->ComputeScalarsOff();
   fe->Update();
-  TriangleMesh mesh = detail::from_vtk(fe->GetOutput(), "isosurface");
+  TriangleMesh mesh = io::detail::from_vtk(fe->GetOutput(), "isosurface");
   require(mesh.num_triangles() > 0, "isosurface: no surface at level ", level, " (field range does not cross it)");
   const Mat3 a = field.direction * field.spacing_mm.asDiagonal();
   for (Eigen::Index i = 0; i < mesh.num_vertices(); ++i)
@@ -46,7 +46,7 @@ TriangleMesh smooth_surface(const TriangleMesh& mesh, int iterations, double pas
   require(iterations > 0 && passband > 0.0 && passband < 2.0, "smooth_surface: expected iterations > 0 and passband in (0, 2), found ",
           iterations, " and ", passband);
   auto ws = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
-  ws->SetInputData(detail::to_vtk(mesh));
+  ws->SetInputData(io::detail::to_vtk(mesh));
   ws->SetNumberOfIterations(iterations);
   ws->SetPassBand(passband);
   ws->NormalizeCoordinatesOn();  // numerically stable for mm-sized data
@@ -54,7 +54,7 @@ TriangleMesh smooth_surface(const TriangleMesh& mesh, int iterations, double pas
   ws->FeatureEdgeSmoothingOff();
   ws->NonManifoldSmoothingOn();
   ws->Update();
-  return detail::from_vtk(ws->GetOutput(), "smooth_surface");  // same cells, moved points
+  return io::detail::from_vtk(ws->GetOutput(), "smooth_surface");  // same cells, moved points
 }
 
 }  // namespace evar::vessel

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "core/mesh.hpp"
-#include "vessel/vtk_mesh.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 namespace evar::test {
 
@@ -22,7 +22,7 @@ inline std::string aorta_file(const std::string& name) { return std::string(EVAR
 struct VtkOracle {
   vtkSmartPointer<vtkPolyData> surface;
   vtkSmartPointer<vtkCellLocator> locator = vtkSmartPointer<vtkCellLocator>::New();
-  explicit VtkOracle(const TriangleMesh& m) : surface(vessel::detail::to_vtk(m)) {
+  explicit VtkOracle(const TriangleMesh& m) : surface(io::detail::to_vtk(m)) {
     locator->SetDataSet(surface);
     locator->BuildLocator();
   }

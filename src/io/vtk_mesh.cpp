@@ -1,12 +1,14 @@
-#include "vessel/vtk_mesh.hpp"
+#include "io/detail/vtk_mesh.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkIdList.h>
 #include <vtkPoints.h>
 
+#include <cmath>
+
 #include "core/error.hpp"
 
-namespace evar::vessel::detail {
+namespace evar::io::detail {
 
 vtkSmartPointer<vtkPolyData> to_vtk(const TriangleMesh& mesh) {
   auto points = vtkSmartPointer<vtkPoints>::New();
@@ -28,23 +30,26 @@ vtkSmartPointer<vtkPolyData> to_vtk(const TriangleMesh& mesh) {
 
 TriangleMesh from_vtk(vtkPolyData* poly, const std::string& where) {
   TriangleMesh mesh;
-  const vtkIdType np = poly->GetNumberOfPoints();
-  mesh.vertices.resize(np, 3);
-  for (vtkIdType i = 0; i < np; ++i) {
+  const vtkIdType n_points = poly->GetNumberOfPoints();
+  mesh.vertices.resize(n_points, 3);
+  for (vtkIdType i = 0; i < n_points; ++i) {
     double p[3];
     poly->GetPoint(i, p);
+    require(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]), where, ": point ", i,
+            " is not finite (", p[0], ", ", p[1], ", ", p[2], ")");
     mesh.vertices.row(i) << p[0], p[1], p[2];
   }
   vtkCellArray* polys = poly->GetPolys();
+  if (!polys) return mesh;
   mesh.triangles.resize(polys->GetNumberOfCells(), 3);
   auto ids = vtkSmartPointer<vtkIdList>::New();
-  Eigen::Index t = 0;
-  for (polys->InitTraversal(); polys->GetNextCell(ids);) {
-    require(ids->GetNumberOfIds() == 3, where, ": expected triangles, found a polygon with ", ids->GetNumberOfIds(),
-            " points (cell ", t, ")");
-    mesh.triangles.row(t++) << static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(1)), static_cast<int>(ids->GetId(2));
+  polys->InitTraversal();
+  for (Eigen::Index t = 0; polys->GetNextCell(ids); ++t) {
+    require(ids->GetNumberOfIds() == 3, where, ": expected triangles only, found polygon ", t, " with ",
+            ids->GetNumberOfIds(), " corners");
+    for (int k = 0; k < 3; ++k) mesh.triangles(t, k) = static_cast<int>(ids->GetId(k));
   }
   return mesh;
 }
 
-}  // namespace evar::vessel::detail
+}  // namespace evar::io::detail
