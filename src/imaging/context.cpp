@@ -39,6 +39,15 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
   ctx.image_width_px = width_px;
   ctx.image_height_px = height_px;
   ctx.wire_diameter_mm = device.spec.wire.diameter_mm;
+  {
+    // Depth = third row · (X, 1) in mm: scale the matrix so that row's left part is a unit
+    // vector, sign so that points in front of the source have positive depth.
+    Mat34 P = camera.matrix();
+    const double n = P.block<1, 3>(2, 0).norm();
+    P /= n;
+    if (P.block<1, 3>(2, 0).dot(camera.principal_axis()) < 0.0) P = -P;  // P·(source, 1) = 0
+    ctx.projection = P;
+  }
 
   for (std::size_t p = 0; p < centerline.paths.size(); ++p) {
     const auto& pts = centerline.paths[p].points;
@@ -55,6 +64,7 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
       path.arc_mm.push_back(arc);
       path.px_per_mm.push_back(camera.px_per_mm_at_depth(ip.depth_mm).x());
       if (centerline.paths[p].radius_mm.size() == pts.size()) path.radius_mm.push_back(centerline.paths[p].radius_mm[i]);
+      path.points_mm.push_back(pts[i]);
     }
     ctx.paths.push_back(std::move(path));
   }
@@ -89,6 +99,8 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
     for (const auto& f : st.fenestrations)
       e.marker_positions_mm.insert(e.marker_positions_mm.end(), f.markers_mm.begin(), f.markers_mm.end());
     e.markers = static_cast<int>(e.marker_positions_mm.size());
+    e.wire_mm = st.path.sample(0.5);
+    e.peaks = st.path.apex_count() / 2;
     ctx.stents.push_back(e);
     ctx.branches[k].stents.push_back(static_cast<int>(i));
   }

@@ -3,13 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "imaging/line_filter.hpp"
 #include "imaging/markers.hpp"
 #include "imaging/measure.hpp"
+#include "imaging/ring_fit.hpp"
 #include "imaging/separation.hpp"
 #include "imaging/wire_map.hpp"
 
@@ -131,6 +137,67 @@ void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, s
   }
 }
 
+std::string fmt(double x, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+// Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
+// fit's pose as prior; a ring whose model does not sit on the wire gets the reason instead.
+void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                          std::vector<StentRegion>& regions) {
+  const double ppm = typical_px_per_mm(ctx);
+  const double wire_px = ctx.wire_diameter_mm * ppm;
+  const double near_px = 1.0 + 0.5 * wire_px;
+  const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px);
+  std::vector<std::vector<int>> ambiguous;
+  const std::vector<std::vector<int>> owned =
+      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px, &ambiguous);
+  const bool debug = std::getenv("EVAR_RING_DEBUG") != nullptr;
+  if (debug) {
+    cv::Mat img(map.height, map.width, CV_8UC3);
+    for (int v = 0; v < map.height; ++v)
+      for (int u = 0; u < map.width; ++u) {
+        const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
+        const int x = map.wire[g] ? 90 : 200;
+        img.at<cv::Vec3b>(v, u) = cv::Vec3b(x, x, x);
+      }
+    const cv::Scalar colours[] = {{0, 0, 255}, {0, 200, 0}, {255, 0, 0}, {0, 200, 255}, {255, 0, 255}, {255, 255, 0}};
+    for (std::size_t i = 0; i < fits.size(); ++i) {
+      for (int g : owned[i]) cv::circle(img, {g % map.width, g / map.width}, 0, colours[i % 6] * 0.6, -1);
+      std::vector<cv::Point> pts;
+      for (const Vec2& q : fits[i].curve_px) pts.emplace_back(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+      if (!pts.empty()) cv::polylines(img, pts, true, colours[i % 6], 1);
+      cv::putText(img, std::to_string(i), {static_cast<int>(fits[i].center_px.x()), static_cast<int>(fits[i].center_px.y())},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.4, colours[i % 6]);
+    }
+    cv::imwrite(std::getenv("EVAR_RING_DEBUG"), img);
+  }
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const RingFit& f = fits[i];
+    StentRegion& r = regions[i];
+    if (debug)
+      std::fprintf(stderr, "ring %zu: fitted %d cost %.2f on_wire %.2f in_view %.2f R %.2f h %.2f px %zu amb %zu old '%s'\n", i,
+                   f.fitted, f.cost, f.on_wire, f.in_view, f.radius_mm, f.height_mm, owned[i].size(), ambiguous[i].size(),
+                   r.reason.substr(0, 50).c_str());
+    if (!f.fitted) continue;
+    r.beside_pixels.clear();
+    r.pixels = owned[i];
+    r.axis_prior_px = f.axis_px;
+    r.px_per_mm = f.px_per_mm;
+    r.sin_tilt = f.sin_tilt;
+    r.center_px = f.center_px;
+    if (f.in_view < 0.95)
+      r.reason = cat("outside the field of view (", fmt(100.0 * (1.0 - f.in_view), 0), " % of its fitted ring model is outside the searched band)");
+    else if (f.on_wire < params.min_ring_on_wire)
+      r.reason = cat("its ring model does not fit the wire: ", fmt(100.0 * f.on_wire, 0),
+                     " % of the fitted model's wire lies on wire pixels, expected >= ", fmt(100.0 * params.min_ring_on_wire, 0), " %");
+    else
+      r.reason.clear();
+  }
+}
+
 }  // namespace
 
 std::vector<StentObservation> detect_stents(const Image2D& view, const DetectionContext& ctx,
@@ -155,7 +222,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     remove_long_lines(map, ctx.paths, limits);
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const std::vector<StentRegion> regions = separate_stents(map, ctx, params);
+  std::vector<StentRegion> regions = separate_stents(map, ctx, params);
+  if (params.ring_fit && ctx.branches.size() == 1) refine_with_ring_fit(map, ctx, params, regions);
   const auto t2 = std::chrono::steady_clock::now();
 
   // Markers first: a gold marker is darker and wider than the wire, and its blob in the
@@ -206,6 +274,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     }
     measure_stent(o.wire_pixels_px, weights, r.axis_prior_px, ctx.wire_diameter_mm * r.px_per_mm,
                   params.end_band_fraction, r.sin_tilt, o);
+    if (std::getenv("EVAR_MODEL_CENTER")) o.barycenter_px = r.center_px;
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

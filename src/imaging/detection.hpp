@@ -23,6 +23,9 @@ struct ProjectedPath {
                                    ///< object size parallel to the detector (magnification / pitch)
   std::vector<double> radius_mm;   ///< lumen radius at the point (max inscribed sphere), mm;
                                    ///< empty if unknown (then the stents' own radii are used)
+  /// The centerline points themselves (world mm, same order), for the ring fit's 3D start
+  /// (ring_fit.hpp); empty if unknown (then stents are separated on the profile alone).
+  std::vector<Vec3> points_mm;
 };
 
 /// What the device says about one stent, as needed to find it in the image.
@@ -40,6 +43,11 @@ struct ExpectedStent {
   /// its own markers, then each fenestration's, in device order. Empty when only the count
   /// is known; then markers go to the stent whose hull holds them.
   std::vector<Vec3> marker_positions_mm;
+  /// The unloaded wire centerline, local frame (as marker_positions_mm), sampled ≤ 0.5 mm
+  /// apart, and the twist symmetry 2π/peaks of its shape: the ring model fitted to the image
+  /// (ring_fit.hpp). Empty when unknown (no ring fit for this stent).
+  std::vector<Vec3> wire_mm;
+  int peaks = 0;
 };
 
 /// A device branch and the stents on it, proximal -> distal (device indices).
@@ -58,6 +66,10 @@ struct DetectionContext {
   std::vector<ProjectedPath> paths;     ///< lumen centerline lines, >= 1
   std::vector<ExpectedStent> stents;    ///< device order = stent index
   std::vector<BranchContext> branches;  ///< branches[0] is the main branch
+  /// The view's 3×4 projection matrix (world mm -> pixel (u, v), third row scaled so that it
+  /// gives the depth along the principal axis in mm, positive in front of the source), for
+  /// the ring fit; all zero when unknown.
+  Mat34 projection = Mat34::Zero();
 };
 
 /// Tuning of the detector; defaults are the values verified on the phantom suite
@@ -85,6 +97,12 @@ struct DetectionParams {
   /// (0.3 mm); 1.5 mm covers their sum and stays below half the closest spacing of two
   /// markers of one device (a 6 mm fenestration's 4 rim markers are 4.2 mm apart).
   double marker_match_mm = 1.5;
+  /// Ring-model fit (ring_fit.hpp) after the separation, when the context has the device's
+  /// wire and the view's projection: each stent's wire is then what its fitted ring explains.
+  bool ring_fit = true;
+  double ring_reach_px = 2.0;   ///< a wire pixel within this (+ half a wire width) of a fitted ring's wire can be its
+  double ring_margin_px = 1.0;  ///< ... if at least this much nearer to it than to any other ring's
+  double min_ring_on_wire = 0.6;  ///< fraction of the fitted model's wire on wire pixels to trust the fit
 };
 
 /// Per-stent result. When `observed` is false, `reason` says why and the geometry is empty.

@@ -1018,6 +1018,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       const double h = ctx.stents[static_cast<std::size_t>(c.stents[i])].height_mm;
       r.path = c.path;
       r.s_center_mm = c.center_mm[i];
+      r.center_px = path_point_at(path, c.center_mm[i]);
       r.s_low_mm = i == 0 ? c.low_mm : c.boundary_mm[i - 1];
       r.s_high_mm = i + 1 == c.stents.size() ? c.high_mm : c.boundary_mm[i];
       const Vec2 a = path_point_at(path, c.center_mm[i] - 0.5 * h);

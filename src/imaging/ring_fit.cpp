@@ -1,0 +1,438 @@
+#include "imaging/ring_fit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+
+namespace evar::imaging {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kParams = 7;  // du, dv (px), tilt a, tilt b (tan), twist (rad), log radius scale, log height scale
+using Params = std::array<double, kParams>;
+
+// Distance (px) to the nearest wire pixel over the band's box; `far` outside it.
+class WireDistance {
+public:
+  WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr) : u0_(map.roi_u0), v0_(map.roi_v0) {
+    w_ = map.roi_width;
+    h_ = map.roi_height;
+    cv::Mat src(h_, w_, CV_8U, cv::Scalar(255));
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        const std::size_t g = static_cast<std::size_t>(u0_ + x) + static_cast<std::size_t>(map.width) * (v0_ + y);
+        if (map.wire[g] && !(excluded && (*excluded)[g])) src.at<unsigned char>(y, x) = 0;
+      }
+    cv::Mat dst;
+    cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    d_.assign(dst.begin<float>(), dst.end<float>());
+  }
+  /// Bilinear distance at (u, v), px; `far` outside the box.
+  double at(double u, double v, double far) const {
+    const double x = u - u0_, y = v - v0_;
+    if (!(x >= 0.0 && y >= 0.0 && x <= w_ - 1.0 && y <= h_ - 1.0)) return far;
+    const int xi = std::min(static_cast<int>(x), w_ - 2), yi = std::min(static_cast<int>(y), h_ - 2);
+    const double fx = x - xi, fy = y - yi;
+    const float* r0 = &d_[static_cast<std::size_t>(yi) * w_ + xi];
+    const float* r1 = r0 + w_;
+    return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+  }
+  bool inside(double u, double v) const {
+    const double x = u - u0_, y = v - v0_;
+    return x >= 0.0 && y >= 0.0 && x <= w_ - 1.0 && y <= h_ - 1.0;
+  }
+
+private:
+  int u0_, v0_, w_ = 0, h_ = 0;
+  std::vector<float> d_;
+};
+
+Vec2 project(const Mat34& P, const Vec3& X, double* depth = nullptr) {
+  const Vec3 x = P.leftCols<3>() * X + P.col(3);
+  if (depth) *depth = x.z();
+  return {x.x() / x.z(), x.y() / x.z()};
+}
+
+// One ring's model and its start: what a cost evaluation needs, precomputed.
+struct RingProblem {
+  const Mat34* P = nullptr;
+  std::vector<Vec3> local;   // unloaded wire samples (x', y', z'), mm
+  double radius0_mm = 1.0, height0_mm = 1.0;
+  double max_radius_mm = 1.0;  // the lumen's bound on the deployed radius
+  Vec3 center0 = Vec3::Zero(), axis0 = Vec3::UnitZ(), b1 = Vec3::UnitX(), b2 = Vec3::UnitY();
+  Vec3 du_mm = Vec3::Zero(), dv_mm = Vec3::Zero();  // 3D shift per pixel of image motion at the start's depth
+  double twist_period = 2.0 * kPi;
+  double max_shift_px = 10.0;
+  double tau_px = 3.0;
+
+  struct Pose {
+    Vec3 c, a, e1, e2;
+    double r, h, phi;
+  };
+  Pose pose(const Params& x) const {
+    Pose p;
+    p.c = center0 + x[0] * du_mm + x[1] * dv_mm;
+    p.a = (axis0 + x[2] * b1 + x[3] * b2).normalized();
+    const Vec3 e1 = (b1 - b1.dot(p.a) * p.a).normalized();
+    p.e1 = e1;
+    p.e2 = p.a.cross(e1);
+    p.phi = x[4];
+    p.r = radius0_mm * std::exp(x[5]);
+    p.h = height0_mm * std::exp(x[6]);
+    return p;
+  }
+  Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const {
+    const double sr = p.r / radius0_mm, sh = p.h / height0_mm;
+    const double x = sr * (cphi * w.x() - sphi * w.y()), y = sr * (sphi * w.x() + cphi * w.y());
+    return project(*P, p.c + x * p.e1 + y * p.e2 + sh * w.z() * p.a);
+  }
+  // Penalty (px²) keeping the parameters physical: deployed radius within [0.55, 1] of the
+  // unloaded one and the lumen's bound, height within [0.8, 1.45], shift and tilt bounded.
+  double penalty(const Params& x) const {
+    double pen = 0.0;
+    auto over = [&](double v, double lo, double hi) {
+      const double e = v < lo ? lo - v : (v > hi ? v - hi : 0.0);
+      pen += 400.0 * e * e;
+    };
+    const double r = radius0_mm * std::exp(x[5]);
+    over(r, 0.55 * radius0_mm, std::min(radius0_mm, max_radius_mm));
+    over(x[6], std::log(0.8), std::log(1.45));
+    over(std::hypot(x[0], x[1]) / max_shift_px, 0.0, 1.0);
+    over(std::hypot(x[2], x[3]), 0.0, std::tan(25.0 * kPi / 180.0));
+    return pen;
+  }
+  double cost(const Params& x, const WireDistance& dist) const {
+    const Pose p = pose(x);
+    const double c = std::cos(p.phi), s = std::sin(p.phi);
+    double sum = 0.0;
+    for (const Vec3& w : local) {
+      const Vec2 q = sample(p, w, c, s);
+      const double d = std::min(dist.at(q.x(), q.y(), tau_px), tau_px);
+      sum += d * d;
+    }
+    return sum / static_cast<double>(local.size()) + penalty(x);
+  }
+};
+
+// Nelder–Mead on the 7 parameters from `x0` with initial steps `step`; `evals` at most.
+Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Params& x0, const Params& step, int evals,
+                   double* best_cost) {
+  std::array<Params, kParams + 1> v;
+  std::array<double, kParams + 1> f;
+  v[0] = x0;
+  for (int i = 0; i < kParams; ++i) {
+    v[static_cast<std::size_t>(i + 1)] = x0;
+    v[static_cast<std::size_t>(i + 1)][static_cast<std::size_t>(i)] += step[static_cast<std::size_t>(i)];
+  }
+  for (std::size_t i = 0; i <= kParams; ++i) f[i] = prob.cost(v[i], dist);
+  int used = kParams + 1;
+  std::array<std::size_t, kParams + 1> order;
+  while (used < evals) {
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f[a] < f[b]; });
+    const std::size_t lo = order[0], hi = order[kParams], second = order[kParams - 1];
+    if (f[hi] - f[lo] < 1e-4 * (1.0 + f[lo])) break;
+    Params centroid{};
+    for (std::size_t i = 0; i <= kParams; ++i)
+      if (i != hi)
+        for (std::size_t k = 0; k < kParams; ++k) centroid[k] += v[i][k] / kParams;
+    auto along = [&](double t) {
+      Params p;
+      for (std::size_t k = 0; k < kParams; ++k) p[k] = centroid[k] + t * (v[hi][k] - centroid[k]);
+      return p;
+    };
+    const Params xr = along(-1.0);
+    const double fr = prob.cost(xr, dist);
+    ++used;
+    if (fr < f[lo]) {
+      const Params xe = along(-2.0);
+      const double fe = prob.cost(xe, dist);
+      ++used;
+      if (fe < fr) { v[hi] = xe; f[hi] = fe; } else { v[hi] = xr; f[hi] = fr; }
+    } else if (fr < f[second]) {
+      v[hi] = xr;
+      f[hi] = fr;
+    } else {
+      const Params xc = fr < f[hi] ? along(-0.5) : along(0.5);
+      const double fc = prob.cost(xc, dist);
+      ++used;
+      if (fc < std::min(fr, f[hi])) {
+        v[hi] = xc;
+        f[hi] = fc;
+      } else {
+        for (std::size_t i = 0; i <= kParams; ++i) {
+          if (i == lo) continue;
+          for (std::size_t k = 0; k < kParams; ++k) v[i][k] = v[lo][k] + 0.5 * (v[i][k] - v[lo][k]);
+          f[i] = prob.cost(v[i], dist);
+          ++used;
+        }
+      }
+    }
+  }
+  const std::size_t best = static_cast<std::size_t>(std::min_element(f.begin(), f.end()) - f.begin());
+  *best_cost = f[best];
+  return v[best];
+}
+
+// Lumen radius of the path at point index i (0 = unknown).
+double lumen_at(const ProjectedPath& path, std::size_t i) { return path.radius_mm.empty() ? 0.0 : path.radius_mm[i]; }
+
+// A ring's problem and what is needed to report its pose.
+struct RingSetup {
+  RingProblem prob;
+  Vec2 axis_px = Vec2::UnitY();  // projected start axis
+  double r_scale = 0.0;          // log of the start radius / unloaded radius
+  double ppm = 1.0;
+  Mat3 M_inv = Mat3::Identity();
+  Vec3 source = Vec3::Zero();
+  Params x{};                    // current best
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+// The problem of stent i from its separation start; "" or why there is none.
+std::string set_up(const DetectionContext& ctx, std::size_t i, const StentRegion& r, RingSetup& out) {
+  const ExpectedStent& st = ctx.stents[i];
+  if (ctx.projection.norm() == 0.0 || st.wire_mm.size() < 8 || st.peaks < 1 || r.path < 0 ||
+      ctx.paths[static_cast<std::size_t>(r.path)].points_mm.size() != ctx.paths[static_cast<std::size_t>(r.path)].points_px.size())
+    return "no ring model (device wire, projection or 3D centerline unknown)";
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(r.path)];
+  // Start: the centerline point nearest (in the image) to where the separation put it.
+  std::size_t near = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < path.points_px.size(); ++k) {
+    const double d = (path.points_px[k] - r.center_px).squaredNorm();
+    if (d < best) { best = d; near = k; }
+  }
+  // Axis: the centerline's direction over about the stent's height around that point.
+  std::size_t a = near, b = near;
+  while (a > 0 && path.arc_mm[near] - path.arc_mm[a] < 0.5 * st.height_mm) --a;
+  while (b + 1 < path.points_mm.size() && path.arc_mm[b] - path.arc_mm[near] < 0.5 * st.height_mm) ++b;
+  if (a == b) return "no ring model (centerline line too short)";
+  RingProblem& prob = out.prob;
+  prob.P = &ctx.projection;
+  prob.local.clear();
+  for (std::size_t k = 0; k < st.wire_mm.size(); k += 2) prob.local.push_back(st.wire_mm[k]);  // ~1 mm apart
+  prob.radius0_mm = 0.5 * st.diameter_mm;
+  prob.height0_mm = st.height_mm;
+  const double lumen = lumen_at(path, near);
+  // The wall holds the ring (its wire's centre half a wire inside); 5 % slack for the
+  // centerline's radius being the inscribed sphere's.
+  prob.max_radius_mm = lumen > 0.0 ? std::max(0.3 * prob.radius0_mm, 1.05 * lumen - 0.5 * ctx.wire_diameter_mm)
+                                   : prob.radius0_mm;
+  prob.axis0 = (path.points_mm[b] - path.points_mm[a]).normalized();
+  prob.b1 = prob.axis0.unitOrthogonal();
+  prob.b2 = prob.axis0.cross(prob.b1);
+  double depth = 0.0;
+  project(ctx.projection, path.points_mm[near], &depth);
+  out.M_inv = ctx.projection.leftCols<3>().inverse();
+  out.source = -out.M_inv * ctx.projection.col(3);
+  prob.center0 = out.source + depth * (out.M_inv * Vec3(r.center_px.x(), r.center_px.y(), 1.0));
+  prob.du_mm = depth * (out.M_inv * Vec3(1.0, 0.0, 0.0));
+  prob.dv_mm = depth * (out.M_inv * Vec3(0.0, 1.0, 0.0));
+  out.ppm = 1.0 / prob.du_mm.norm();
+  prob.twist_period = 2.0 * kPi / st.peaks;
+  prob.max_shift_px = 0.45 * st.height_mm * out.ppm;
+  prob.tau_px = std::max(2.0, 0.6 * out.ppm);
+  out.r_scale = std::log(std::min(1.0, prob.max_radius_mm / prob.radius0_mm));
+  const Vec2 ax = project(ctx.projection, prob.center0 + prob.axis0) - project(ctx.projection, prob.center0);
+  out.axis_px = ax.norm() > 1e-9 ? ax.normalized() : Vec2::UnitY();
+  return "";
+}
+
+// Coarse grid (twist over one period × shift along and across the axis × two radii), then
+// Nelder–Mead from the three best and from `warm` (if finite cost). Updates s.x, s.cost.
+void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
+  const RingProblem& prob = s.prob;
+  const double h_px = prob.height0_mm * s.ppm, d_px = 2.0 * prob.radius0_mm * s.ppm;
+  const Vec2 n(-s.axis_px.y(), s.axis_px.x());
+  struct Start { double cost; Params x; };
+  std::vector<Start> starts;
+  constexpr int kTwists = 12;
+  for (int t = 0; t < kTwists; ++t)
+    for (int along = -3; along <= 3; ++along)
+      for (int across = -2; across <= 2; ++across)
+        for (int rs = 0; rs < 2; ++rs) {
+          const Vec2 shift = along * 0.12 * h_px * s.axis_px + across * 0.04 * d_px * n;
+          const Params x{shift.x(), shift.y(), 0.0, 0.0, t * prob.twist_period / kTwists, s.r_scale + (rs ? std::log(0.88) : 0.0), 0.0};
+          starts.push_back({prob.cost(x, dist), x});
+        }
+  constexpr std::size_t kStarts = 3;
+  std::partial_sort(starts.begin(), starts.begin() + kStarts, starts.end(),
+                    [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  if (warm) starts.insert(starts.begin(), {prob.cost(*warm, dist), *warm});
+  const Params step{0.1 * h_px, 0.1 * h_px, 0.08, 0.08, 0.125 * prob.twist_period, 0.05, 0.05};
+  s.cost = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < kStarts + (warm ? 1 : 0); ++k) {
+    double c = 0.0;
+    Params x = nelder_mead(prob, dist, starts[k].x, step, 250, &c);
+    x = nelder_mead(prob, dist, x, step, 150, &c);  // restart: Nelder–Mead stalls on the truncated cost
+    if (c < s.cost) { s.cost = c; s.x = x; }
+  }
+}
+
+// The projected model wire of a setup's current pose, every sample of the device's wire.
+std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) {
+  const RingProblem::Pose pose = s.prob.pose(s.x);
+  const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
+  std::vector<Vec2> out;
+  out.reserve(st.wire_mm.size());
+  for (const Vec3& w : st.wire_mm) out.push_back(s.prob.sample(pose, w, c, sn));
+  return out;
+}
+
+// Marks the wire pixels within `reach_px` of the polyline `curve` (closed) in `mask`.
+void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_px, std::vector<char>& mask) {
+  const int r = static_cast<int>(std::ceil(reach_px));
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    const Vec2 a = curve[k], b = curve[(k + 1) % curve.size()];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
+    for (int t = 0; t <= steps; ++t) {
+      const Vec2 q = a + (b - a) * (static_cast<double>(t) / steps);
+      const int cu = static_cast<int>(std::lround(q.x())), cv = static_cast<int>(std::lround(q.y()));
+      for (int dv = -r; dv <= r; ++dv)
+        for (int du = -r; du <= r; ++du) {
+          const int u = cu + du, v = cv + dv;
+          if (u < 0 || v < 0 || u >= map.width || v >= map.height) continue;
+          if ((Vec2(u, v) - q).squaredNorm() > reach_px * reach_px) continue;
+          const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
+          if (map.wire[g]) mask[g] = 1;
+        }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
+                               double near_px) {
+  const std::size_t n = ctx.stents.size();
+  std::vector<RingFit> fits(n);
+  std::vector<RingSetup> setups(n);
+  const WireDistance all(map);
+  for (std::size_t i = 0; i < n; ++i) {
+    fits[i].reason = set_up(ctx, i, start[i], setups[i]);
+    fits[i].fitted = fits[i].reason.empty();
+    if (fits[i].fitted) search(setups[i], all, nullptr);
+  }
+  // Second pass: each ring refitted with the wire its neighbours' fits explain taken away
+  // (two rings must not share one ring's wire), best-fitting neighbours first.
+  std::vector<std::vector<Vec2>> curves(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (fits[i].fitted) curves[i] = curve_of(setups[i], ctx.stents[i]);
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < n; ++i)
+    if (fits[i].fitted) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return setups[a].cost < setups[b].cost; });
+  for (std::size_t i : order) {
+    if (setups[i].cost <= 0.25) continue;  // already on its wire to a quarter pixel
+    std::vector<char> taken(map.wire.size(), 0), own(map.wire.size(), 0);
+    for (std::size_t j : order)
+      if (j != i && setups[j].cost < setups[i].cost) mark_near(map, curves[j], near_px, taken);
+    for (std::size_t g = 0; g < taken.size(); ++g) taken[g] = taken[g];
+    const WireDistance rest(map, &taken);
+    RingSetup trial = setups[i];
+    const Params warm = trial.x;
+    search(trial, rest, &warm);
+    // Keep the refit if it explains the wire left to it at least as well as the first fit did.
+    if (trial.cost <= setups[i].prob.cost(setups[i].x, rest)) {
+      setups[i] = trial;
+      curves[i] = curve_of(setups[i], ctx.stents[i]);
+    }
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    RingFit& fit = fits[i];
+    if (!fit.fitted) continue;
+    const RingSetup& s = setups[i];
+    const RingProblem::Pose pose = s.prob.pose(s.x);
+    fit.cost = s.prob.cost(s.x, all);
+    fit.center_mm = pose.c;
+    fit.axis = pose.a;
+    fit.twist_rad = pose.phi;
+    fit.radius_mm = pose.r;
+    fit.height_mm = pose.h;
+    fit.curve_px = curves[i];
+    int on = 0, in = 0;
+    for (const Vec2& q : fit.curve_px) {
+      if (all.inside(q.x(), q.y())) ++in;
+      if (all.at(q.x(), q.y(), 1e9) <= near_px) ++on;
+    }
+    fit.on_wire = static_cast<double>(on) / fit.curve_px.size();
+    fit.in_view = static_cast<double>(in) / fit.curve_px.size();
+    double depth = 0.0;
+    fit.center_px = project(ctx.projection, pose.c, &depth);
+    const Vec2 tip = project(ctx.projection, pose.c + pose.a);
+    fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
+    fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
+    fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
+  }
+  return fits;
+}
+
+std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings, double reach_px,
+                                              double margin_px, std::vector<std::vector<int>>* ambiguous) {
+  const std::size_t n = rings.size();
+  std::vector<std::vector<int>> out(n);
+  if (ambiguous) ambiguous->assign(n, {});
+  // Per wire pixel: nearest and second-nearest ring distances.
+  const std::size_t total = map.wire.size();
+  std::vector<float> d1(total, std::numeric_limits<float>::infinity()), d2(total, std::numeric_limits<float>::infinity());
+  std::vector<int> r1(total, -1);
+  const int pad = static_cast<int>(std::ceil(reach_px + margin_px)) + 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RingFit& f = rings[i];
+    if (!f.fitted || f.curve_px.empty()) continue;
+    double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
+    for (const Vec2& q : f.curve_px) {
+      umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
+      vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
+    }
+    const int u0 = std::max(0, static_cast<int>(std::floor(umin)) - pad);
+    const int v0 = std::max(0, static_cast<int>(std::floor(vmin)) - pad);
+    const int u1 = std::min(map.width - 1, static_cast<int>(std::ceil(umax)) + pad);
+    const int v1 = std::min(map.height - 1, static_cast<int>(std::ceil(vmax)) + pad);
+    if (u1 <= u0 || v1 <= v0) continue;
+    // Sub-pixel curve: rasterise at 4× and take the distance transform there.
+    constexpr int kSub = 4;
+    const int w = (u1 - u0 + 1) * kSub, h = (v1 - v0 + 1) * kSub;
+    cv::Mat src(h, w, CV_8U, cv::Scalar(255));
+    std::vector<cv::Point> pts;
+    pts.reserve(f.curve_px.size());
+    for (const Vec2& q : f.curve_px)
+      pts.emplace_back(static_cast<int>(std::lround((q.x() - u0 + 0.5) * kSub - 0.5)),
+                       static_cast<int>(std::lround((q.y() - v0 + 0.5) * kSub - 0.5)));
+    cv::polylines(src, pts, true, cv::Scalar(0), 1, cv::LINE_8);
+    cv::Mat dst;
+    cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
+        if (!map.wire[g]) continue;
+        const int x = (u - u0) * kSub + kSub / 2, y = (v - v0) * kSub + kSub / 2;
+        const float d = dst.at<float>(y, x) / kSub;
+        if (d < d1[g]) {
+          d2[g] = d1[g];
+          d1[g] = d;
+          r1[g] = static_cast<int>(i);
+        } else if (d < d2[g]) {
+          d2[g] = d;
+        }
+      }
+  }
+  for (std::size_t g = 0; g < total; ++g) {
+    if (r1[g] < 0 || d1[g] > reach_px) continue;
+    if (d2[g] - d1[g] >= margin_px)
+      out[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
+    else if (ambiguous)
+      (*ambiguous)[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
+  }
+  return out;
+}
+
+}  // namespace evar::imaging

@@ -1,0 +1,56 @@
+#pragma once
+// Internal: the ring-model fit. Each stent's unloaded wire (ExpectedStent::wire_mm) becomes
+// a model of the deployed ring: scaled radially to a deployed radius and axially to a
+// deployed height, twisted about its axis, its axis tilted, its centre moved across the
+// view — seven parameters, in 3D, projected with the view's projection matrix. It is fitted
+// to the wire map by a truncated chamfer cost (mean over the model's wire of
+// min(distance to the nearest wire pixel, τ)²), starting where the separation placed the
+// stent (StentRegion::center_px, at the depth of the lumen centerline there, the
+// centerline's direction as axis). The lumen bounds the deployed radius.
+//
+// Why: where neighbouring rings touch or overlap in projection (deployed rings, legs side by
+// side) the wire map has no gaps left to split at; the model knows each ring's shape, so a
+// wire pixel goes to the fitted ring whose projected wire passes nearest it, and only a
+// pixel about as near to two rings (a crossing) is left to neither.
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "imaging/detection.hpp"
+#include "imaging/separation.hpp"
+#include "imaging/wire_map.hpp"
+
+namespace evar::imaging {
+
+struct RingFit {
+  bool fitted = false;          ///< false: no model, no start or no projection (then `reason`)
+  std::string reason;           ///< why it was not fitted, or why the fit is not trusted
+  Vec3 center_mm = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();    ///< unit, proximal -> distal
+  double twist_rad = 0.0;       ///< about the axis, of the local frame's x'
+  double radius_mm = 0.0;       ///< deployed radius of the model
+  double height_mm = 0.0;       ///< deployed height of the model
+  double cost = 0.0;            ///< final chamfer cost, px²
+  std::vector<Vec2> curve_px;   ///< the projected model wire, in wire order (a closed loop)
+  double on_wire = 0.0;         ///< fraction of curve_px within `near_px` of a wire pixel
+  double in_view = 0.0;         ///< fraction of curve_px inside the wire map's band box
+  Vec2 center_px = Vec2::Zero();
+  Vec2 axis_px = Vec2::UnitY(); ///< projected axis direction, unit
+  double px_per_mm = 0.0;       ///< image scale at the ring's centre
+  double sin_tilt = 0.0;        ///< sine of the axis' angle out of the plane normal to the ray
+};
+
+/// Fits every stent that has a wire model and a start. `near_px` is the distance within
+/// which a model sample counts as on the wire (for RingFit::on_wire).
+std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
+                               const std::vector<StentRegion>& start, double near_px);
+
+/// The wire pixels (indices u + width·v) each fitted ring explains: those whose distance to
+/// the ring's projected wire is at most `reach_px` and smaller by at least `margin_px` than
+/// their distance to any other fitted ring's. `ambiguous` (optional) receives, per ring, the
+/// pixels within reach of it that were left to no ring for want of that margin.
+std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings,
+                                              double reach_px, double margin_px,
+                                              std::vector<std::vector<int>>* ambiguous = nullptr);
+
+}  // namespace evar::imaging
