@@ -153,7 +153,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px);
   std::vector<std::vector<int>> ambiguous;
   const std::vector<std::vector<int>> owned =
-      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px, &ambiguous);
+      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px,
+                      params.ring_grow_mm * ppm, &ambiguous);
   const bool debug = std::getenv("EVAR_RING_DEBUG") != nullptr;
   if (debug) {
     cv::Mat img(map.height, map.width, CV_8UC3);
@@ -172,14 +173,30 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       cv::putText(img, std::to_string(i), {static_cast<int>(fits[i].center_px.x()), static_cast<int>(fits[i].center_px.y())},
                   cv::FONT_HERSHEY_SIMPLEX, 0.4, colours[i % 6]);
     }
+    if (const char* crop = std::getenv("EVAR_RING_DEBUG_CROP")) {
+      int u0 = 0, v0 = 0, w = 0, h = 0;
+      if (std::sscanf(crop, "%d,%d,%d,%d", &u0, &v0, &w, &h) == 4) {
+        cv::Mat c = img(cv::Rect(u0, v0, w, h)).clone();
+        // The view itself beside it.
+        cv::Mat view(h, w, CV_8UC3);
+        for (int v = 0; v < h; ++v)
+          for (int u = 0; u < w; ++u) {
+            const float x = map.normalized[static_cast<std::size_t>(u0 + u) + static_cast<std::size_t>(map.width) * (v0 + v)];
+            const int g = std::clamp(static_cast<int>(255.0f * (x - 0.5f) / 0.6f), 0, 255);
+            view.at<cv::Vec3b>(v, u) = cv::Vec3b(g, g, g);
+          }
+        cv::hconcat(c, view, img);
+        cv::resize(img, img, {}, 3.0, 3.0, cv::INTER_NEAREST);
+      }
+    }
     cv::imwrite(std::getenv("EVAR_RING_DEBUG"), img);
   }
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
     if (debug)
-      std::fprintf(stderr, "ring %zu: fitted %d cost %.2f on_wire %.2f in_view %.2f R %.2f h %.2f px %zu amb %zu old '%s'\n", i,
-                   f.fitted, f.cost, f.on_wire, f.in_view, f.radius_mm, f.height_mm, owned[i].size(), ambiguous[i].size(),
+      std::fprintf(stderr, "ring %zu: fitted %d cost %.2f on_wire %.2f own %.2f in_view %.2f R %.2f h %.2f px %zu amb %zu old '%s'\n", i,
+                   f.fitted, f.cost, f.on_wire, f.on_own_wire, f.in_view, f.radius_mm, f.height_mm, owned[i].size(), ambiguous[i].size(),
                    r.reason.substr(0, 50).c_str());
     if (!f.fitted) continue;
     r.beside_pixels.clear();
@@ -188,11 +205,12 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.px_per_mm = f.px_per_mm;
     r.sin_tilt = f.sin_tilt;
     r.center_px = f.center_px;
+    r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
     if (f.in_view < 0.95)
       r.reason = cat("outside the field of view (", fmt(100.0 * (1.0 - f.in_view), 0), " % of its fitted ring model is outside the searched band)");
-    else if (f.on_wire < params.min_ring_on_wire)
-      r.reason = cat("its ring model does not fit the wire: ", fmt(100.0 * f.on_wire, 0),
-                     " % of the fitted model's wire lies on wire pixels, expected >= ", fmt(100.0 * params.min_ring_on_wire, 0), " %");
+    else if (f.on_own_wire < params.min_ring_on_wire)
+      r.reason = cat("its ring model does not fit the wire: ", fmt(100.0 * f.on_own_wire, 0),
+                     " % of the fitted model's wire lies on wire no other ring explains, expected >= ", fmt(100.0 * params.min_ring_on_wire, 0), " %");
     else
       r.reason.clear();
   }
@@ -274,7 +292,10 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     }
     measure_stent(o.wire_pixels_px, weights, r.axis_prior_px, ctx.wire_diameter_mm * r.px_per_mm,
                   params.end_band_fraction, r.sin_tilt, o);
-    if (std::getenv("EVAR_MODEL_CENTER")) o.barycenter_px = r.center_px;
+    // Where the ring model sits on the wire, its projected centre is the projection of the
+    // stent's barycenter (the model's wire centroid); the hull's area centroid is off it by
+    // the hull's asymmetry (detection.hpp). Else the hull's, the method's.
+    if (r.model_fits) o.barycenter_px = r.center_px;
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

@@ -102,7 +102,15 @@ struct DetectionParams {
   bool ring_fit = true;
   double ring_reach_px = 2.0;   ///< a wire pixel within this (+ half a wire width) of a fitted ring's wire can be its
   double ring_margin_px = 1.0;  ///< ... if at least this much nearer to it than to any other ring's
-  double min_ring_on_wire = 0.6;  ///< fraction of the fitted model's wire on wire pixels to trust the fit
+  double ring_grow_mm = 2.0;    ///< its wire is followed this far (object mm) past the reach of the model
+  /// Fraction of the fitted model's wire on wire no other ring explains to trust the fit (a
+  /// ring whose model fits only part of the wire may hold another stent's wire or miss its own).
+  double min_ring_on_wire = 0.9;
+  /// The model's projected centre is the barycenter where the fit is this good: mean
+  /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≲ 0.7 px) and this
+  /// fraction on its own wire.
+  double max_ring_cost_px2 = 0.5;
+  double min_ring_on_wire_for_center = 0.95;
 };
 
 /// Per-stent result. When `observed` is false, `reason` says why and the geometry is empty.

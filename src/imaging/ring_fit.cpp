@@ -14,7 +14,9 @@ namespace evar::imaging {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kParams = 7;  // du, dv (px), tilt a, tilt b (tan), twist (rad), log radius scale, log height scale
+// du, dv (px), tilt a, tilt b (tan), twist (rad), log radius scale, log height scale, taper
+// (radial scale change from the ring's middle to its distal apices), ellipse (two components)
+constexpr int kParams = 10;
 using Params = std::array<double, kParams>;
 
 // Distance (px) to the nearest wire pixel over the band's box; `far` outside it.
@@ -73,7 +75,7 @@ struct RingProblem {
 
   struct Pose {
     Vec3 c, a, e1, e2;
-    double r, h, phi;
+    double r, h, phi, taper, ex, ey;
   };
   Pose pose(const Params& x) const {
     Pose p;
@@ -85,11 +87,21 @@ struct RingProblem {
     p.phi = x[4];
     p.r = radius0_mm * std::exp(x[5]);
     p.h = height0_mm * std::exp(x[6]);
+    p.taper = x[7];
+    p.ex = x[8];
+    p.ey = x[9];
     return p;
   }
   Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const {
-    const double sr = p.r / radius0_mm, sh = p.h / height0_mm;
-    const double x = sr * (cphi * w.x() - sphi * w.y()), y = sr * (sphi * w.x() + cphi * w.y());
+    const double sh = p.h / height0_mm;
+    double x = cphi * w.x() - sphi * w.y(), y = sphi * w.x() + cphi * w.y();
+    const double rho2 = std::max(1e-12, x * x + y * y);
+    // A ring pressed into an oval or tapering lumen: radial scale varies with the clock
+    // angle (cos 2θ, sin 2θ) and along the axis.
+    const double sr = p.r / radius0_mm * (1.0 + p.taper * 2.0 * w.z() / height0_mm) *
+                      (1.0 + (p.ex * (x * x - y * y) + p.ey * 2.0 * x * y) / rho2);
+    x *= sr;
+    y *= sr;
     return project(*P, p.c + x * p.e1 + y * p.e2 + sh * w.z() * p.a);
   }
   // Penalty (px²) keeping the parameters physical: deployed radius within [0.55, 1] of the
@@ -105,6 +117,8 @@ struct RingProblem {
     over(x[6], std::log(0.8), std::log(1.45));
     over(std::hypot(x[0], x[1]) / max_shift_px, 0.0, 1.0);
     over(std::hypot(x[2], x[3]), 0.0, std::tan(25.0 * kPi / 180.0));
+    over(x[7], -0.15, 0.15);
+    over(std::hypot(x[8], x[9]), 0.0, 0.15);
     return pen;
   }
   double cost(const Params& x, const WireDistance& dist) const {
@@ -192,6 +206,7 @@ struct RingSetup {
   Mat3 M_inv = Mat3::Identity();
   Vec3 source = Vec3::Zero();
   Params x{};                    // current best
+  std::vector<std::pair<Params, double>> candidates;  // the last search's local optima and costs
   double cost = std::numeric_limits<double>::infinity();
 };
 
@@ -259,19 +274,34 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
       for (int across = -2; across <= 2; ++across)
         for (int rs = 0; rs < 2; ++rs) {
           const Vec2 shift = along * 0.12 * h_px * s.axis_px + across * 0.04 * d_px * n;
-          const Params x{shift.x(), shift.y(), 0.0, 0.0, t * prob.twist_period / kTwists, s.r_scale + (rs ? std::log(0.88) : 0.0), 0.0};
+          const Params x{shift.x(), shift.y(), 0.0, 0.0, t * prob.twist_period / kTwists, s.r_scale + (rs ? std::log(0.88) : 0.0), 0.0, 0.0, 0.0, 0.0};
           starts.push_back({prob.cost(x, dist), x});
         }
-  constexpr std::size_t kStarts = 3;
-  std::partial_sort(starts.begin(), starts.begin() + kStarts, starts.end(),
-                    [](const Start& a, const Start& b) { return a.cost < b.cost; });
-  if (warm) starts.insert(starts.begin(), {prob.cost(*warm, dist), *warm});
-  const Params step{0.1 * h_px, 0.1 * h_px, 0.08, 0.08, 0.125 * prob.twist_period, 0.05, 0.05};
+  // The best starts that differ (twist by a sixth of its period, or position by a fifth of
+  // the height): a ring seen from the side has twists that put its front and back wires
+  // on one zig-zag, and those must not crowd out the one that covers both.
+  std::sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  constexpr std::size_t kStarts = 4;
+  std::vector<Start> chosen;
+  if (warm) chosen.push_back({prob.cost(*warm, dist), *warm});
+  for (const Start& c : starts) {
+    if (chosen.size() >= kStarts + (warm ? 1 : 0)) break;
+    bool distinct = true;
+    for (const Start& o : chosen) {
+      double dt = std::fmod(std::abs(c.x[4] - o.x[4]), prob.twist_period);
+      dt = std::min(dt, prob.twist_period - dt);
+      if (dt < prob.twist_period / 6.0 && std::hypot(c.x[0] - o.x[0], c.x[1] - o.x[1]) < 0.2 * h_px) distinct = false;
+    }
+    if (distinct) chosen.push_back(c);
+  }
+  const Params step{0.1 * h_px, 0.1 * h_px, 0.08, 0.08, 0.125 * prob.twist_period, 0.05, 0.05, 0.04, 0.04, 0.04};
   s.cost = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < kStarts + (warm ? 1 : 0); ++k) {
+  s.candidates.clear();
+  for (const Start& start : chosen) {
     double c = 0.0;
-    Params x = nelder_mead(prob, dist, starts[k].x, step, 250, &c);
-    x = nelder_mead(prob, dist, x, step, 150, &c);  // restart: Nelder–Mead stalls on the truncated cost
+    Params x = nelder_mead(prob, dist, start.x, step, 400, &c);
+    x = nelder_mead(prob, dist, x, step, 250, &c);  // restart: Nelder–Mead stalls on the truncated cost
+    s.candidates.push_back({x, c});
     if (c < s.cost) { s.cost = c; s.x = x; }
   }
 }
@@ -305,6 +335,51 @@ void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_
         }
     }
   }
+}
+
+// The curve of a setup at parameters x.
+std::vector<Vec2> curve_at(const RingSetup& s, const ExpectedStent& st, const Params& x) {
+  RingSetup t = s;
+  t.x = x;
+  return curve_of(t, st);
+}
+
+// Fraction of the free wire (not `taken`) inside the curve's hull (dilated by `reach_px`)
+// that lies farther than `reach_px` from the curve: the wire a candidate leaves unexplained
+// where it claims to be the ring.
+double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, const std::vector<char>& taken,
+                            double reach_px) {
+  double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
+  for (const Vec2& q : curve) {
+    umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
+    vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
+  }
+  const int pad = static_cast<int>(std::ceil(reach_px)) + 2;
+  const int u0 = std::max(0, static_cast<int>(std::floor(umin)) - pad), v0 = std::max(0, static_cast<int>(std::floor(vmin)) - pad);
+  const int u1 = std::min(map.width - 1, static_cast<int>(std::ceil(umax)) + pad);
+  const int v1 = std::min(map.height - 1, static_cast<int>(std::ceil(vmax)) + pad);
+  if (u1 <= u0 || v1 <= v0) return 1.0;
+  const int w = u1 - u0 + 1, h = v1 - v0 + 1;
+  std::vector<cv::Point> pts;
+  pts.reserve(curve.size());
+  for (const Vec2& q : curve) pts.emplace_back(static_cast<int>(std::lround(q.x())) - u0, static_cast<int>(std::lround(q.y())) - v0);
+  cv::Mat line(h, w, CV_8U, cv::Scalar(255));
+  cv::polylines(line, pts, true, cv::Scalar(0), 1, cv::LINE_8);
+  cv::Mat d;
+  cv::distanceTransform(line, d, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<cv::Point> hull;
+  cv::convexHull(pts, hull);
+  cv::Mat inside(h, w, CV_8U, cv::Scalar(0));
+  cv::fillConvexPoly(inside, hull, cv::Scalar(255));
+  cv::polylines(inside, hull, true, cv::Scalar(255), 2 * static_cast<int>(std::ceil(reach_px)) + 1);
+  int explained = 0, left = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t g = static_cast<std::size_t>(u0 + x) + static_cast<std::size_t>(map.width) * (v0 + y);
+      if (!map.wire[g] || taken[g] || !inside.at<unsigned char>(y, x)) continue;
+      (d.at<float>(y, x) <= reach_px ? explained : left) += 1;
+    }
+  return explained + left > 0 ? static_cast<double>(left) / (explained + left) : 0.0;
 }
 
 }  // namespace
@@ -346,6 +421,28 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     }
   }
 
+  // Choose among each ring's local optima by both sides: its wire on the wire (chamfer, with
+  // the others' wire taken away) and the free wire inside it that it leaves unexplained.
+  for (std::size_t i : order) {
+    RingSetup& s = setups[i];
+    if (s.candidates.size() < 2) continue;
+    std::vector<char> taken(map.wire.size(), 0);
+    for (std::size_t j : order)
+      if (j != i) mark_near(map, curves[j], near_px, taken);
+    const WireDistance rest(map, &taken);
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& cand : s.candidates) {
+      const std::vector<Vec2> c = curve_at(s, ctx.stents[i], cand.first);
+      const double score = s.prob.cost(cand.first, rest) +
+                           s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
+      if (score < best) {
+        best = score;
+        s.x = cand.first;
+        curves[i] = c;
+      }
+    }
+  }
+
   for (std::size_t i = 0; i < n; ++i) {
     RingFit& fit = fits[i];
     if (!fit.fitted) continue;
@@ -358,12 +455,20 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.radius_mm = pose.r;
     fit.height_mm = pose.h;
     fit.curve_px = curves[i];
-    int on = 0, in = 0;
+    // On its own wire: with the wire the other fitted rings pass over taken away (a ring
+    // slid half onto its neighbour's wire is on wire, but not on its own).
+    std::vector<char> taken(map.wire.size(), 0);
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && fits[j].fitted) mark_near(map, curves[j], near_px, taken);
+    const WireDistance own(map, &taken);
+    int on = 0, on_own = 0, in = 0;
     for (const Vec2& q : fit.curve_px) {
       if (all.inside(q.x(), q.y())) ++in;
       if (all.at(q.x(), q.y(), 1e9) <= near_px) ++on;
+      if (own.at(q.x(), q.y(), 1e9) <= near_px) ++on_own;
     }
     fit.on_wire = static_cast<double>(on) / fit.curve_px.size();
+    fit.on_own_wire = static_cast<double>(on_own) / fit.curve_px.size();
     fit.in_view = static_cast<double>(in) / fit.curve_px.size();
     double depth = 0.0;
     fit.center_px = project(ctx.projection, pose.c, &depth);
@@ -376,7 +481,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 }
 
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings, double reach_px,
-                                              double margin_px, std::vector<std::vector<int>>* ambiguous) {
+                                              double margin_px, double grow_px, std::vector<std::vector<int>>* ambiguous) {
   const std::size_t n = rings.size();
   std::vector<std::vector<int>> out(n);
   if (ambiguous) ambiguous->assign(n, {});
@@ -384,7 +489,7 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   const std::size_t total = map.wire.size();
   std::vector<float> d1(total, std::numeric_limits<float>::infinity()), d2(total, std::numeric_limits<float>::infinity());
   std::vector<int> r1(total, -1);
-  const int pad = static_cast<int>(std::ceil(reach_px + margin_px)) + 2;
+  const int pad = static_cast<int>(std::ceil(std::max(reach_px + margin_px, grow_px))) + 2;
   for (std::size_t i = 0; i < n; ++i) {
     const RingFit& f = rings[i];
     if (!f.fitted || f.curve_px.empty()) continue;
@@ -425,13 +530,37 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
         }
       }
   }
+  // 0 = free, 1 + i = ring i's, −1 = ambiguous (as near to two rings).
+  std::vector<int> label(total, 0);
+  std::vector<int> queue;
   for (std::size_t g = 0; g < total; ++g) {
     if (r1[g] < 0 || d1[g] > reach_px) continue;
-    if (d2[g] - d1[g] >= margin_px)
-      out[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
-    else if (ambiguous)
-      (*ambiguous)[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
+    if (d2[g] - d1[g] >= margin_px) {
+      label[g] = 1 + r1[g];
+      queue.push_back(static_cast<int>(g));
+    } else {
+      label[g] = -1;
+      if (ambiguous) (*ambiguous)[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
+    }
   }
+  // Where the model is off the ring's real shape (a ring bent or tilted more than the model
+  // can), its wire goes on past the reach: follow it along the wire, breadth first, through
+  // free pixels nearest to this ring and within `grow_px` of it.
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int g = queue[head];
+    const int u = g % map.width, v = g / map.width;
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const int x = u + du, y = v + dv;
+        if ((du == 0 && dv == 0) || x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
+        const std::size_t q = static_cast<std::size_t>(x) + static_cast<std::size_t>(map.width) * y;
+        if (!map.wire[q] || label[q] != 0 || r1[q] != label[static_cast<std::size_t>(g)] - 1 || d1[q] > grow_px) continue;
+        label[q] = label[static_cast<std::size_t>(g)];
+        queue.push_back(static_cast<int>(q));
+      }
+  }
+  for (std::size_t g = 0; g < total; ++g)
+    if (label[g] > 0) out[static_cast<std::size_t>(label[g] - 1)].push_back(static_cast<int>(g));
   return out;
 }
 

@@ -33,6 +33,7 @@ struct RingFit {
   double cost = 0.0;            ///< final chamfer cost, px²
   std::vector<Vec2> curve_px;   ///< the projected model wire, in wire order (a closed loop)
   double on_wire = 0.0;         ///< fraction of curve_px within `near_px` of a wire pixel
+  double on_own_wire = 0.0;     ///< ... of a wire pixel not within `near_px` of another fitted ring's wire
   double in_view = 0.0;         ///< fraction of curve_px inside the wire map's band box
   Vec2 center_px = Vec2::Zero();
   Vec2 axis_px = Vec2::UnitY(); ///< projected axis direction, unit
@@ -47,10 +48,12 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
 
 /// The wire pixels (indices u + width·v) each fitted ring explains: those whose distance to
 /// the ring's projected wire is at most `reach_px` and smaller by at least `margin_px` than
-/// their distance to any other fitted ring's. `ambiguous` (optional) receives, per ring, the
+/// their distance to any other fitted ring's; then, along the wire (8-connected, breadth
+/// first), the free wire pixels nearest to that ring and within `grow_px` of it (where the
+/// ring's real shape is off the model's). `ambiguous` (optional) receives, per ring, the
 /// pixels within reach of it that were left to no ring for want of that margin.
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings,
-                                              double reach_px, double margin_px,
+                                              double reach_px, double margin_px, double grow_px,
                                               std::vector<std::vector<int>>* ambiguous = nullptr);
 
 }  // namespace evar::imaging

@@ -32,7 +32,9 @@ struct StentRegion {
   std::string reason;        ///< "" = separable and found; else why not observed
   int path = -1;             ///< centerline line it was fitted on
   double s_center_mm = 0.0;  ///< fitted barycenter arc length along that line
-  Vec2 center_px = Vec2::Zero();  ///< that point in the image (on the line moved onto the device's route)
+  Vec2 center_px = Vec2::Zero();  ///< that point in the image (on the line moved onto the device's route);
+                                  ///< after a ring fit, the fitted model's projected centre
+  bool model_fits = false;        ///< a ring model fits its wire closely (then center_px is the barycenter)
   double s_low_mm = 0.0;     ///< its interval along the line (boundaries to neighbours)
   double s_high_mm = 0.0;
   Vec2 axis_prior_px = Vec2::UnitY();  ///< projected centerline direction over the stent
