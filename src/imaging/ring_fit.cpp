@@ -22,9 +22,20 @@ using Params = std::array<double, kParams>;
 // Distance (px) to the nearest wire pixel over the band's box; `far` outside it.
 class WireDistance {
 public:
-  WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr) : u0_(map.roi_u0), v0_(map.roi_v0) {
+  /// Over the band's box, or over `window` (u0, v0, u1, v1 inclusive) within it.
+  WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr, const std::array<int, 4>* window = nullptr)
+      : u0_(map.roi_u0), v0_(map.roi_v0) {
     w_ = map.roi_width;
     h_ = map.roi_height;
+    if (window) {
+      const int u1 = std::min(u0_ + w_ - 1, (*window)[2]), v1 = std::min(v0_ + h_ - 1, (*window)[3]);
+      u0_ = std::max(u0_, (*window)[0]);
+      v0_ = std::max(v0_, (*window)[1]);
+      w_ = std::max(2, u1 - u0_ + 1);
+      h_ = std::max(2, v1 - v0_ + 1);
+      u0_ = std::min(u0_, map.width - w_);
+      v0_ = std::min(v0_, map.height - h_);
+    }
     cv::Mat src(h_, w_, CV_8U, cv::Scalar(255));
     for (int y = 0; y < h_; ++y)
       for (int x = 0; x < w_; ++x) {
@@ -207,6 +218,7 @@ struct RingSetup {
   Vec3 source = Vec3::Zero();
   Params x{};                    // current best
   std::vector<std::pair<Params, double>> candidates;  // the last search's local optima and costs
+  std::array<int, 4> window{};   // image box (u0, v0, u1, v1) the ring can reach
   double cost = std::numeric_limits<double>::infinity();
 };
 
@@ -255,6 +267,9 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, const StentRegion
   prob.max_shift_px = 0.45 * st.height_mm * out.ppm;
   prob.tau_px = std::max(2.0, 0.6 * out.ppm);
   out.r_scale = std::log(std::min(1.0, prob.max_radius_mm / prob.radius0_mm));
+  const double reach = std::max(prob.radius0_mm, 0.75 * prob.height0_mm) * out.ppm * 1.4 + prob.max_shift_px + prob.tau_px + 4.0;
+  out.window = {static_cast<int>(std::floor(r.center_px.x() - reach)), static_cast<int>(std::floor(r.center_px.y() - reach)),
+                static_cast<int>(std::ceil(r.center_px.x() + reach)), static_cast<int>(std::ceil(r.center_px.y() + reach))};
   const Vec2 ax = project(ctx.projection, prob.center0 + prob.axis0) - project(ctx.projection, prob.center0);
   out.axis_px = ax.norm() > 1e-9 ? ax.normalized() : Vec2::UnitY();
   return "";
@@ -410,7 +425,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     for (std::size_t j : order)
       if (j != i && setups[j].cost < setups[i].cost) mark_near(map, curves[j], near_px, taken);
     for (std::size_t g = 0; g < taken.size(); ++g) taken[g] = taken[g];
-    const WireDistance rest(map, &taken);
+    const WireDistance rest(map, &taken, &setups[i].window);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
     search(trial, rest, &warm);
@@ -429,7 +444,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     std::vector<char> taken(map.wire.size(), 0);
     for (std::size_t j : order)
       if (j != i) mark_near(map, curves[j], near_px, taken);
-    const WireDistance rest(map, &taken);
+    const WireDistance rest(map, &taken, &setups[i].window);
     double best = std::numeric_limits<double>::infinity();
     for (const auto& cand : s.candidates) {
       const std::vector<Vec2> c = curve_at(s, ctx.stents[i], cand.first);
@@ -460,7 +475,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     std::vector<char> taken(map.wire.size(), 0);
     for (std::size_t j = 0; j < n; ++j)
       if (j != i && fits[j].fitted) mark_near(map, curves[j], near_px, taken);
-    const WireDistance own(map, &taken);
+    const WireDistance own(map, &taken, &setups[i].window);
     int on = 0, on_own = 0, in = 0;
     for (const Vec2& q : fit.curve_px) {
       if (all.inside(q.x(), q.y())) ++in;
