@@ -101,6 +101,7 @@ DetectionContext build_detection_context(const device::Device& device, const Cen
     e.markers = static_cast<int>(e.marker_positions_mm.size());
     e.wire_mm = st.path.sample(0.5);
     e.peaks = st.path.apex_count() / 2;
+    e.branch_center_mm = spec.center_mm;
     ctx.stents.push_back(e);
     ctx.branches[k].stents.push_back(static_cast<int>(i));
   }

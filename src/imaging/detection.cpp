@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <Eigen/Geometry>
+
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "imaging/line_filter.hpp"
@@ -151,10 +153,37 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
   const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px);
+  // A ring's wire is followed past its model's reach only when its neighbours' models are
+  // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
+  auto trusted = [&](std::size_t i) {
+    const RingFit& f = fits[i];
+    return f.fitted && f.reason.empty() && f.in_view >= 0.95 && f.on_own_wire >= params.min_ring_on_wire;
+  };
+  std::vector<double> grow(fits.size(), params.ring_grow_mm * ppm);
+  for (const BranchContext& b : ctx.branches)
+    for (std::size_t k = 0; k < b.stents.size(); ++k) {
+      const std::size_t i = static_cast<std::size_t>(b.stents[k]);
+      if ((k > 0 && !trusted(static_cast<std::size_t>(b.stents[k - 1]))) ||
+          (k + 1 < b.stents.size() && !trusted(static_cast<std::size_t>(b.stents[k + 1]))))
+        grow[i] = 0.0;
+    }
+  // Nor where another branch's rings lie over it (a leg's gate inside the main body's
+  // distal rings): their wire is nearest to it where their own fits are off.
+  auto box = [](const std::vector<Vec2>& c) {
+    Eigen::AlignedBox2d b;
+    for (const Vec2& q : c) b.extend(q);
+    return b;
+  };
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    if (!fits[i].fitted || grow[i] == 0.0) continue;
+    const Eigen::AlignedBox2d bi = box(fits[i].curve_px);
+    for (std::size_t j = 0; j < fits.size(); ++j)
+      if (j != i && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && bi.intersects(box(fits[j].curve_px)))
+        grow[i] = 0.0;
+  }
   std::vector<std::vector<int>> ambiguous;
   const std::vector<std::vector<int>> owned =
-      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px,
-                      params.ring_grow_mm * ppm, &ambiguous);
+      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px, grow, &ambiguous);
   const bool debug = std::getenv("EVAR_RING_DEBUG") != nullptr;
   if (debug) {
     cv::Mat img(map.height, map.width, CV_8UC3);
@@ -199,6 +228,12 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
                    f.fitted, f.cost, f.on_wire, f.on_own_wire, f.in_view, f.radius_mm, f.height_mm, owned[i].size(), ambiguous[i].size(),
                    r.reason.substr(0, 50).c_str());
     if (!f.fitted) continue;
+    // Leg stents keep the separation's answer: in the trunk the legs' small rings cross each
+    // other and the main body's in projection, and a fit there can sit on the other leg's
+    // wire as well as on its own (measured on the bifurcated phantoms: fits at 0.1 px² on
+    // 98 % own wire 7 px off the truth) — the fit places them only to take their wire away
+    // from the main body's rings.
+    if (ctx.stents[i].branch != 0) continue;
     r.beside_pixels.clear();
     r.pixels = owned[i];
     r.axis_prior_px = f.axis_px;
@@ -206,7 +241,9 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.sin_tilt = f.sin_tilt;
     r.center_px = f.center_px;
     r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
-    if (f.in_view < 0.95)
+    if (!f.reason.empty())
+      r.reason = f.reason;
+    else if (f.in_view < 0.95)
       r.reason = cat("outside the field of view (", fmt(100.0 * (1.0 - f.in_view), 0), " % of its fitted ring model is outside the searched band)");
     else if (f.on_own_wire < params.min_ring_on_wire)
       r.reason = cat("its ring model does not fit the wire: ", fmt(100.0 * f.on_own_wire, 0),
@@ -241,7 +278,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<StentRegion> regions = separate_stents(map, ctx, params);
-  if (params.ring_fit && ctx.branches.size() == 1) refine_with_ring_fit(map, ctx, params, regions);
+  if (params.ring_fit) refine_with_ring_fit(map, ctx, params, regions);
   const auto t2 = std::chrono::steady_clock::now();
 
   // Markers first: a gold marker is darker and wider than the wire, and its blob in the

@@ -6,6 +6,7 @@
 //
 // Image frame: pixel (u, v), u = column, v = row, (0, 0) = centre of the top-left pixel.
 // Plain types and Eigen only: ITK and OpenCV stay inside the .cpp files.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct ExpectedStent {
   /// (ring_fit.hpp). Empty when unknown (no ring fit for this stent).
   std::vector<Vec3> wire_mm;
   int peaks = 0;
+  /// Its centre's distance along its own branch from the branch start, mm (the spacing of a
+  /// leg's stents along the leg); NaN when unknown (then position_mm differences are used).
+  double branch_center_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A device branch and the stents on it, proximal -> distal (device indices).
@@ -107,10 +111,10 @@ struct DetectionParams {
   /// ring whose model fits only part of the wire may hold another stent's wire or miss its own).
   double min_ring_on_wire = 0.9;
   /// The model's projected centre is the barycenter where the fit is this good: mean
-  /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≲ 0.7 px) and this
-  /// fraction on its own wire.
-  double max_ring_cost_px2 = 0.5;
-  double min_ring_on_wire_for_center = 0.95;
+  /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≤ 0.5 px: the model's
+  /// wire within the 2–3 px wire band all along) and this fraction on its own wire.
+  double max_ring_cost_px2 = 0.25;
+  double min_ring_on_wire_for_center = 0.9;
 };
 
 /// Per-stent result. When `observed` is false, `reason` says why and the geometry is empty.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -223,17 +225,28 @@ struct RingSetup {
 };
 
 // The problem of stent i from its separation start; "" or why there is none.
-std::string set_up(const DetectionContext& ctx, std::size_t i, const StentRegion& r, RingSetup& out) {
+// Whether stent i can have a ring model on centerline line `path_index`.
+bool has_model(const DetectionContext& ctx, std::size_t i, int path_index) {
   const ExpectedStent& st = ctx.stents[i];
-  if (ctx.projection.norm() == 0.0 || st.wire_mm.size() < 8 || st.peaks < 1 || r.path < 0 ||
-      ctx.paths[static_cast<std::size_t>(r.path)].points_mm.size() != ctx.paths[static_cast<std::size_t>(r.path)].points_px.size())
-    return "no ring model (device wire, projection or 3D centerline unknown)";
-  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(r.path)];
-  // Start: the centerline point nearest (in the image) to where the separation put it.
+  return ctx.projection.norm() > 0.0 && st.wire_mm.size() >= 8 && st.peaks >= 1 && path_index >= 0 &&
+         path_index < static_cast<int>(ctx.paths.size()) &&
+         ctx.paths[static_cast<std::size_t>(path_index)].points_mm.size() ==
+             ctx.paths[static_cast<std::size_t>(path_index)].points_px.size();
+}
+
+// The problem of stent i started at image point `start_px` beside centerline line
+// `path_index` (at the depth of the line's point nearest to it in the image, the line's
+// direction as axis); `shift_factor` × its height bounds how far the fit may move it.
+// "" or why there is no problem.
+std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, const Vec2& start_px, double shift_factor,
+                   RingSetup& out) {
+  const ExpectedStent& st = ctx.stents[i];
+  if (!has_model(ctx, i, path_index)) return "no ring model (device wire, projection or 3D centerline unknown)";
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
   std::size_t near = 0;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < path.points_px.size(); ++k) {
-    const double d = (path.points_px[k] - r.center_px).squaredNorm();
+    const double d = (path.points_px[k] - start_px).squaredNorm();
     if (d < best) { best = d; near = k; }
   }
   // Axis: the centerline's direction over about the stent's height around that point.
@@ -259,17 +272,17 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, const StentRegion
   project(ctx.projection, path.points_mm[near], &depth);
   out.M_inv = ctx.projection.leftCols<3>().inverse();
   out.source = -out.M_inv * ctx.projection.col(3);
-  prob.center0 = out.source + depth * (out.M_inv * Vec3(r.center_px.x(), r.center_px.y(), 1.0));
+  prob.center0 = out.source + depth * (out.M_inv * Vec3(start_px.x(), start_px.y(), 1.0));
   prob.du_mm = depth * (out.M_inv * Vec3(1.0, 0.0, 0.0));
   prob.dv_mm = depth * (out.M_inv * Vec3(0.0, 1.0, 0.0));
   out.ppm = 1.0 / prob.du_mm.norm();
   prob.twist_period = 2.0 * kPi / st.peaks;
-  prob.max_shift_px = 0.45 * st.height_mm * out.ppm;
+  prob.max_shift_px = shift_factor * st.height_mm * out.ppm;
   prob.tau_px = std::max(2.0, 0.6 * out.ppm);
   out.r_scale = std::log(std::min(1.0, prob.max_radius_mm / prob.radius0_mm));
   const double reach = std::max(prob.radius0_mm, 0.75 * prob.height0_mm) * out.ppm * 1.4 + prob.max_shift_px + prob.tau_px + 4.0;
-  out.window = {static_cast<int>(std::floor(r.center_px.x() - reach)), static_cast<int>(std::floor(r.center_px.y() - reach)),
-                static_cast<int>(std::ceil(r.center_px.x() + reach)), static_cast<int>(std::ceil(r.center_px.y() + reach))};
+  out.window = {static_cast<int>(std::floor(start_px.x() - reach)), static_cast<int>(std::floor(start_px.y() - reach)),
+                static_cast<int>(std::ceil(start_px.x() + reach)), static_cast<int>(std::ceil(start_px.y() + reach))};
   const Vec2 ax = project(ctx.projection, prob.center0 + prob.axis0) - project(ctx.projection, prob.center0);
   out.axis_px = ax.norm() > 1e-9 ? ax.normalized() : Vec2::UnitY();
   return "";
@@ -312,12 +325,25 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
   const Params step{0.1 * h_px, 0.1 * h_px, 0.08, 0.08, 0.125 * prob.twist_period, 0.05, 0.05, 0.04, 0.04, 0.04};
   s.cost = std::numeric_limits<double>::infinity();
   s.candidates.clear();
-  for (const Start& start : chosen) {
+  auto descend = [&](const Params& from) {
     double c = 0.0;
-    Params x = nelder_mead(prob, dist, start.x, step, 400, &c);
+    Params x = nelder_mead(prob, dist, from, step, 400, &c);
     x = nelder_mead(prob, dist, x, step, 250, &c);  // restart: Nelder–Mead stalls on the truncated cost
     s.candidates.push_back({x, c});
     if (c < s.cost) { s.cost = c; s.x = x; }
+  };
+  for (const Start& start : chosen) descend(start.x);
+  // One view hardly tells a ring's tilt towards the source from the same tilt away from it
+  // (the mirror image in the plane normal to the ray): descend from the mirror of the best.
+  const RingProblem::Pose best = prob.pose(s.x);
+  const Vec3 ray = (best.c - s.source).normalized();
+  Vec3 mirrored = best.a - 2.0 * best.a.dot(ray) * ray;
+  if (mirrored.dot(prob.axis0) < 0.0) mirrored = -mirrored;
+  if (mirrored.dot(prob.axis0) > 0.5) {
+    Params m = s.x;
+    m[2] = mirrored.dot(prob.b1) / mirrored.dot(prob.axis0);
+    m[3] = mirrored.dot(prob.b2) / mirrored.dot(prob.axis0);
+    descend(m);
   }
 }
 
@@ -397,6 +423,139 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
   return explained + left > 0 ? static_cast<double>(left) / (explained + left) : 0.0;
 }
 
+// Image point and index of centerline line `path` at 3D arc length s (clamped).
+Vec2 path_px_at(const ProjectedPath& path, double s) {
+  const auto it = std::lower_bound(path.arc_mm.begin(), path.arc_mm.end(), s);
+  if (it == path.arc_mm.begin()) return path.points_px.front();
+  if (it == path.arc_mm.end()) return path.points_px.back();
+  const std::size_t k = static_cast<std::size_t>(it - path.arc_mm.begin());
+  const double span = path.arc_mm[k] - path.arc_mm[k - 1];
+  const double f = span > 0.0 ? (s - path.arc_mm[k - 1]) / span : 0.0;
+  return path.points_px[k - 1] + f * (path.points_px[k] - path.points_px[k - 1]);
+}
+
+// Where a chain of stents (one branch, proximal -> distal) lies along centerline line
+// `path_index`: the device's spacing (ExpectedStent::branch_center_mm, or position_mm)
+// slides along the line's 3D arc length in 1 mm steps; each stent there scores the best
+// coarse chamfer cost over its twist and a lateral offset (up to `lateral_mm` across the
+// line: leg stents sit beside the line in the trunk); the chain's place minimises the sum.
+// Stents of one shape share one cost profile. Returns one start per chain stent (empty
+// when the line is unusable), and the score margin to the best place at least half a
+// spacing away in `ambiguity` (px² summed over the chain).
+std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
+                             const WireDistance& dist, double lateral_mm, bool distal_end_free, double* ambiguity,
+                             double* best_score = nullptr) {
+  *ambiguity = 0.0;
+  if (chain.empty() || !has_model(ctx, static_cast<std::size_t>(chain[0]), path_index)) return {};
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
+  const double s_front = path.arc_mm.front(), s_back = path.arc_mm.back();
+  constexpr double kStepMm = 1.0;
+  const std::size_t n_s = static_cast<std::size_t>(std::floor((s_back - s_front) / kStepMm)) + 1;
+  if (n_s < 2) return {};
+  auto offset = [&](int i) {
+    const ExpectedStent& st = ctx.stents[static_cast<std::size_t>(i)];
+    const ExpectedStent& s0 = ctx.stents[static_cast<std::size_t>(chain[0])];
+    return std::isfinite(st.branch_center_mm) && std::isfinite(s0.branch_center_mm) ? st.branch_center_mm - s0.branch_center_mm
+                                                                                      : st.position_mm - s0.position_mm;
+  };
+  // Cost profile of one stent shape along the line, and the best lateral offset (px) there.
+  struct Profile { std::vector<float> cost; std::vector<Vec2> lateral_px; };
+  std::vector<Profile> profiles;
+  std::vector<std::size_t> profile_of(chain.size());
+  std::vector<std::size_t> shape_key;  // chain index of the stent whose shape each profile is
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const ExpectedStent& st = ctx.stents[static_cast<std::size_t>(chain[k])];
+    std::size_t found = profiles.size();
+    for (std::size_t q = 0; q < shape_key.size(); ++q) {
+      const ExpectedStent& o = ctx.stents[static_cast<std::size_t>(chain[shape_key[q]])];
+      if (o.diameter_mm == st.diameter_mm && o.height_mm == st.height_mm && o.peaks == st.peaks &&
+          std::abs(o.wire_length_mm - st.wire_length_mm) < 1e-6)
+        found = q;
+    }
+    if (found == profiles.size()) {
+      Profile prof;
+      prof.cost.assign(n_s, 0.0f);
+      prof.lateral_px.assign(n_s, Vec2::Zero());
+      for (std::size_t j = 0; j < n_s; ++j) {
+        const Vec2 at = path_px_at(path, s_front + j * kStepMm);
+        RingSetup setup;
+        if (!set_up(ctx, static_cast<std::size_t>(chain[k]), path_index, at, 0.45, setup).empty()) {
+          prof.cost[j] = static_cast<float>(setup.prob.tau_px * setup.prob.tau_px);
+          continue;
+        }
+        RingProblem light = setup.prob;
+        light.local.clear();
+        for (std::size_t m = 0; m < st.wire_mm.size(); m += 5) light.local.push_back(st.wire_mm[m]);  // 2.5 mm apart
+        const Vec2 n(-setup.axis_px.y(), setup.axis_px.x());
+        const int lateral_steps = lateral_mm > 0.0 ? 3 : 1;
+        const double lateral_step_px = lateral_mm > 0.0 ? lateral_mm * setup.ppm / lateral_steps : 0.0;
+        double best = std::numeric_limits<double>::infinity();
+        for (int t = 0; t < 8; ++t)
+          for (int l = -lateral_steps + 1; l < lateral_steps; ++l)
+            for (int across = -1; across <= 1; ++across) {
+              const Vec2 shift = (l * lateral_step_px + across * 0.05 * 2.0 * light.radius0_mm * setup.ppm) * n;
+              const Params x{shift.x(), shift.y(), 0.0, 0.0, t * light.twist_period / 8.0, setup.r_scale, 0.0, 0.0, 0.0, 0.0};
+              const double c = light.cost(x, dist);
+              if (c < best) {
+                best = c;
+                prof.lateral_px[j] = shift;
+              }
+            }
+        prof.cost[j] = static_cast<float>(std::min(best, 9.0));  // a ring that cannot be there costs as one on no wire
+      }
+      profiles.push_back(std::move(prof));
+      shape_key.push_back(k);
+    }
+    profile_of[k] = found;
+  }
+  const double far = 9.0;  // a stent off the line scores as on no wire at all (τ² at τ = 3 px)
+  auto cost_at = [&](std::size_t k, double s) -> double {
+    const double x = (s - s_front) / kStepMm;
+    if (x < 0.0 || x > n_s - 1.0) return far;
+    const std::size_t j = std::min(static_cast<std::size_t>(x), n_s - 2);
+    const double f = x - j;
+    const auto& c = profiles[profile_of[k]].cost;
+    return (1.0 - f) * c[j] + f * c[j + 1];
+  };
+  // Place of the chain's first stent, from fully before the line to fully after.
+  const double span = offset(chain.back());
+  std::vector<double> places, scores;
+  // The device ends there: a ring's place one spacing before the first (and, for a leg,
+  // after the last) must be empty — else the chain could sit one ring further along the
+  // same wire. Scored as the missing cost of a ring there.
+  const double first_gap = chain.size() > 1 ? offset(chain[1]) - offset(chain[0]) : ctx.stents[static_cast<std::size_t>(chain[0])].height_mm;
+  const double last_gap = chain.size() > 1 ? offset(chain.back()) - offset(chain[chain.size() - 2]) : first_gap;
+  for (double s0 = s_front - span; s0 <= s_back; s0 += 0.5 * kStepMm) {
+    double total = (far - cost_at(0, s0 - first_gap));
+    if (distal_end_free) total += far - cost_at(chain.size() - 1, s0 + span + last_gap);
+    for (std::size_t k = 0; k < chain.size(); ++k) total += cost_at(k, s0 + offset(chain[k]));
+    places.push_back(s0);
+    scores.push_back(total);
+  }
+  if (places.empty()) return {};
+  const std::size_t best = static_cast<std::size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin());
+  double spacing = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < chain.size(); ++k) spacing = std::min(spacing, offset(chain[k + 1]) - offset(chain[k]));
+  if (!std::isfinite(spacing)) spacing = ctx.stents[static_cast<std::size_t>(chain[0])].height_mm;
+  double runner_up = std::numeric_limits<double>::infinity();
+  // The alternative that matters is the chain a whole number of spacings away (every stent
+  // on its neighbour's wire: the wrong indices); between those, the rings' own fits decide.
+  for (std::size_t q = 0; q < places.size(); ++q) {
+    const double shifts = (places[q] - places[best]) / spacing;
+    if (std::abs(shifts) >= 0.75 && std::abs(shifts - std::round(shifts)) <= 0.25) runner_up = std::min(runner_up, scores[q]);
+  }
+  *ambiguity = runner_up - scores[best];
+  if (best_score) *best_score = scores[best];
+  std::vector<Vec2> starts;
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const double s = places[best] + offset(chain[k]);
+    const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
+    const Vec2 lateral = profiles[profile_of[k]].lateral_px[static_cast<std::size_t>(std::lround(x))];
+    starts.push_back(path_px_at(path, s) + lateral);
+  }
+  return starts;
+}
+
 }  // namespace
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
@@ -405,10 +564,81 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   std::vector<RingFit> fits(n);
   std::vector<RingSetup> setups(n);
   const WireDistance all(map);
-  for (std::size_t i = 0; i < n; ++i) {
-    fits[i].reason = set_up(ctx, i, start[i], setups[i]);
-    fits[i].fitted = fits[i].reason.empty();
-    if (fits[i].fitted) search(setups[i], all, nullptr);
+  if (ctx.branches.size() == 1) {
+    // One branch: the separation's span fit placed the rings.
+    for (std::size_t i = 0; i < n; ++i) {
+      fits[i].reason = set_up(ctx, i, start[i].path, start[i].center_px, 0.45, setups[i]);
+      fits[i].fitted = fits[i].reason.empty();
+      if (fits[i].fitted) search(setups[i], all, nullptr);
+    }
+  } else {
+    // Branches in turn, main first, then the legs with the most stents first: each chain
+    // slides along its line on the wire the chains before it leave.
+    std::vector<std::size_t> order_b(ctx.branches.size());
+    std::iota(order_b.begin(), order_b.end(), 0);
+    std::stable_sort(order_b.begin() + 1, order_b.end(), [&](std::size_t a, std::size_t b) {
+      return ctx.branches[a].stents.size() > ctx.branches[b].stents.size();
+    });
+    std::vector<char> taken(map.wire.size(), 0);
+    double main_radius_mm = 0.0;
+    for (int i : ctx.branches[0].stents) main_radius_mm = std::max(main_radius_mm, 0.5 * ctx.stents[static_cast<std::size_t>(i)].diameter_mm);
+    // The legs' lines: the assignment of lines to legs (one line each) whose chains score
+    // best in sum, on the wire the main body leaves (the separation's own choice is not
+    // reliable where its template fit was ambiguous).
+    std::vector<int> line_of(ctx.branches.size(), -1);
+    line_of[0] = start[static_cast<std::size_t>(ctx.branches[0].stents.front())].path;
+    for (std::size_t b : order_b) {
+      const std::vector<int>& chain = ctx.branches[b].stents;
+      if (chain.empty()) continue;
+      if (b != order_b.front() && line_of[b] < 0 && order_b.size() > 1 && b == order_b[1]) {
+        // First leg: choose the assignment for all legs now (main body's wire taken away).
+        const WireDistance rest(map, &taken);
+        std::vector<std::size_t> legs(order_b.begin() + 1, order_b.end());
+        std::vector<std::vector<double>> score(legs.size(), std::vector<double>(ctx.paths.size(), 0.0));
+        for (std::size_t l = 0; l < legs.size(); ++l)
+          for (std::size_t p = 0; p < ctx.paths.size(); ++p) {
+            double amb = 0.0;
+            const std::vector<int>& ch = ctx.branches[legs[l]].stents;
+            const std::vector<Vec2> st = scan_chain(ctx, ch, static_cast<int>(p), rest, 0.6 * main_radius_mm, true, &amb, &score[l][p]);
+            if (st.empty()) score[l][p] = std::numeric_limits<double>::infinity();
+          }
+        std::vector<int> perm(ctx.paths.size());
+        std::iota(perm.begin(), perm.end(), 0);
+        double best_total = std::numeric_limits<double>::infinity();
+        do {
+          double total = 0.0;
+          for (std::size_t l = 0; l < legs.size(); ++l)
+            total += l < perm.size() ? score[l][static_cast<std::size_t>(perm[l])] : std::numeric_limits<double>::infinity();
+          if (total < best_total) {
+            best_total = total;
+            for (std::size_t l = 0; l < legs.size() && l < perm.size(); ++l) line_of[legs[l]] = perm[l];
+          }
+        } while (legs.size() <= perm.size() && std::next_permutation(perm.begin(), perm.end()));
+      }
+      const int path_index = line_of[b] >= 0 ? line_of[b] : start[static_cast<std::size_t>(chain.front())].path;
+      const WireDistance rest(map, &taken);
+      double ambiguity = 0.0;
+      const double lateral_mm = b == 0 ? 0.0 : 0.6 * main_radius_mm;
+      const std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity);
+      if (std::getenv("EVAR_RING_DEBUG")) std::fprintf(stderr, "branch %zu line %d ambiguity %.2f\n", b, path_index, ambiguity);
+      for (std::size_t k = 0; k < chain.size(); ++k) {
+        const std::size_t i = static_cast<std::size_t>(chain[k]);
+        if (starts.empty()) {
+          fits[i].reason = "no ring model (device wire, projection or 3D centerline unknown)";
+          continue;
+        }
+        fits[i].reason = set_up(ctx, i, path_index, starts[k], 0.45, setups[i]);
+        fits[i].fitted = fits[i].reason.empty();
+        if (!fits[i].fitted) continue;
+        search(setups[i], rest, nullptr);
+        if (ambiguity < 0.5)
+          fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
+                               "half a stent or more away: ", ambiguity, " px² apart)");
+      }
+      for (int i : chain)
+        if (fits[static_cast<std::size_t>(i)].fitted)
+          mark_near(map, curve_of(setups[static_cast<std::size_t>(i)], ctx.stents[static_cast<std::size_t>(i)]), 1.5, taken);
+    }
   }
   // Second pass: each ring refitted with the wire its neighbours' fits explain taken away
   // (two rings must not share one ring's wire), best-fitting neighbours first.
@@ -424,7 +654,6 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     std::vector<char> taken(map.wire.size(), 0), own(map.wire.size(), 0);
     for (std::size_t j : order)
       if (j != i && setups[j].cost < setups[i].cost) mark_near(map, curves[j], near_px, taken);
-    for (std::size_t g = 0; g < taken.size(); ++g) taken[g] = taken[g];
     const WireDistance rest(map, &taken, &setups[i].window);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
@@ -496,7 +725,8 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 }
 
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings, double reach_px,
-                                              double margin_px, double grow_px, std::vector<std::vector<int>>* ambiguous) {
+                                              double margin_px, const std::vector<double>& grow_px,
+                                              std::vector<std::vector<int>>* ambiguous) {
   const std::size_t n = rings.size();
   std::vector<std::vector<int>> out(n);
   if (ambiguous) ambiguous->assign(n, {});
@@ -504,7 +734,8 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   const std::size_t total = map.wire.size();
   std::vector<float> d1(total, std::numeric_limits<float>::infinity()), d2(total, std::numeric_limits<float>::infinity());
   std::vector<int> r1(total, -1);
-  const int pad = static_cast<int>(std::ceil(std::max(reach_px + margin_px, grow_px))) + 2;
+  const double max_grow = grow_px.empty() ? 0.0 : *std::max_element(grow_px.begin(), grow_px.end());
+  const int pad = static_cast<int>(std::ceil(std::max(reach_px + margin_px, max_grow))) + 2;
   for (std::size_t i = 0; i < n; ++i) {
     const RingFit& f = rings[i];
     if (!f.fitted || f.curve_px.empty()) continue;
@@ -569,7 +800,10 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
         const int x = u + du, y = v + dv;
         if ((du == 0 && dv == 0) || x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
         const std::size_t q = static_cast<std::size_t>(x) + static_cast<std::size_t>(map.width) * y;
-        if (!map.wire[q] || label[q] != 0 || r1[q] != label[static_cast<std::size_t>(g)] - 1 || d1[q] > grow_px) continue;
+        const int ring = label[static_cast<std::size_t>(g)] - 1;
+        if (!map.wire[q] || label[q] != 0 || r1[q] != ring ||
+            d1[q] > (static_cast<std::size_t>(ring) < grow_px.size() ? grow_px[static_cast<std::size_t>(ring)] : 0.0))
+          continue;
         label[q] = label[static_cast<std::size_t>(g)];
         queue.push_back(static_cast<int>(q));
       }

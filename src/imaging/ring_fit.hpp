@@ -2,7 +2,7 @@
 // Internal: the ring-model fit. Each stent's unloaded wire (ExpectedStent::wire_mm) becomes
 // a model of the deployed ring: scaled radially to a deployed radius and axially to a
 // deployed height, twisted about its axis, its axis tilted, its centre moved across the
-// view — seven parameters, in 3D, projected with the view's projection matrix. It is fitted
+// view — ten parameters (with a taper and an oval of the radius), in 3D, projected with the view's projection matrix. It is fitted
 // to the wire map by a truncated chamfer cost (mean over the model's wire of
 // min(distance to the nearest wire pixel, τ)²), starting where the separation placed the
 // stent (StentRegion::center_px, at the depth of the lumen centerline there, the
@@ -49,11 +49,11 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
 /// The wire pixels (indices u + width·v) each fitted ring explains: those whose distance to
 /// the ring's projected wire is at most `reach_px` and smaller by at least `margin_px` than
 /// their distance to any other fitted ring's; then, along the wire (8-connected, breadth
-/// first), the free wire pixels nearest to that ring and within `grow_px` of it (where the
-/// ring's real shape is off the model's). `ambiguous` (optional) receives, per ring, the
+/// first), the free wire pixels nearest to that ring and within `grow_px[ring]` of it (where
+/// the ring's real shape is off the model's; 0 = not followed). `ambiguous` (optional) receives, per ring, the
 /// pixels within reach of it that were left to no ring for want of that margin.
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings,
-                                              double reach_px, double margin_px, double grow_px,
+                                              double reach_px, double margin_px, const std::vector<double>& grow_px,
                                               std::vector<std::vector<int>>* ambiguous = nullptr);
 
 }  // namespace evar::imaging
