@@ -275,7 +275,7 @@ TEST(RingFit, InterleavedRingsKeepTheirOwnWire) {
   const DetectionParams params;
   const std::vector<std::vector<int>> owned =
       assign_to_rings(r.map, r.fits, params.ring_reach_px + 0.5 * r.wire_px, params.ring_margin_px,
-                      params.ring_grow_mm * typical_px_per_mm(c.ctx));
+                      std::vector<double>(r.fits.size(), params.ring_grow_mm * typical_px_per_mm(c.ctx)));
   const std::vector<Vec2> truth[2] = {project_all(c.cam, c.wires[0]), project_all(c.cam, c.wires[1])};
   // Truth per wire pixel: ring k's own if within the assignment's reach of ring k's
   // projected wire and at least 2 px nearer to it than to the other's — the assignment's
