@@ -278,6 +278,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<StentRegion> regions = separate_stents(map, ctx, params);
+  const auto t1b = std::chrono::steady_clock::now();
   if (params.ring_fit) refine_with_ring_fit(map, ctx, params, regions);
   const auto t2 = std::chrono::steady_clock::now();
 
@@ -388,7 +389,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   }
   const auto t3 = std::chrono::steady_clock::now();
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-  log::debug("detect_stents: wire map ", ms(t0, t1), " ms, separation ", ms(t1, t2), " ms, measures and markers ",
+  log::debug("detect_stents: wire map ", ms(t0, t1), " ms, separation ", ms(t1, t1b), " ms, ring fit ", ms(t1b, t2),
+             " ms, measures and markers ",
              ms(t2, t3), " ms");
   if (unassigned > 0) log::debug("detect_stents: ", unassigned, " marker candidate(s) rejected: near no expected marker of an observed stent");
   for (const auto& o : obs)
