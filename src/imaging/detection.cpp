@@ -241,6 +241,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.sin_tilt = f.sin_tilt;
     r.center_px = f.center_px;
     r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
+    r.model_curve_px = f.curve_px;
     if (!f.reason.empty())
       r.reason = f.reason;
     else if (f.in_view < 0.95)
@@ -333,7 +334,23 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     // Where the ring model sits on the wire, its projected centre is the projection of the
     // stent's barycenter (the model's wire centroid); the hull's area centroid is off it by
     // the hull's asymmetry (detection.hpp). Else the hull's, the method's.
-    if (r.model_fits) o.barycenter_px = r.center_px;
+    // Likewise its hull, axis and end widths are the model's projected wire's, measured as
+    // the truth's would be (end_width: wire centre to wire centre): the pixels' own hull
+    // also holds the wire of the rings crossing it.
+    if (r.model_fits && r.model_curve_px.size() >= 3) {
+      StentObservation m;
+      measure_stent(r.model_curve_px, std::vector<double>(r.model_curve_px.size(), 1.0), r.axis_prior_px, 0.0,
+                    params.end_band_fraction, r.sin_tilt, m);
+      // The fitted axis itself (the hull's thinnest direction is flat-bottomed for a tilted
+      // ring's elliptic caps, a few degrees off).
+      o.hull_px = m.hull_px;
+      o.axis_direction_px = r.axis_prior_px;
+      o.proximal_center_px = m.proximal_center_px;
+      o.distal_center_px = m.distal_center_px;
+      o.proximal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
+      o.distal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+      o.barycenter_px = r.center_px;
+    }
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

@@ -35,6 +35,7 @@ struct StentRegion {
   Vec2 center_px = Vec2::Zero();  ///< that point in the image (on the line moved onto the device's route);
                                   ///< after a ring fit, the fitted model's projected centre
   bool model_fits = false;        ///< a ring model fits its wire closely (then center_px is the barycenter)
+  std::vector<Vec2> model_curve_px;  ///< the fitted ring model's projected wire (empty without a fit)
   double s_low_mm = 0.0;     ///< its interval along the line (boundaries to neighbours)
   double s_high_mm = 0.0;
   Vec2 axis_prior_px = Vec2::UnitY();  ///< projected centerline direction over the stent
