@@ -111,9 +111,10 @@ struct DetectionParams {
   /// ring whose model fits only part of the wire may hold another stent's wire or miss its own).
   double min_ring_on_wire = 0.9;
   /// The model's projected centre is the barycenter where the fit is this good: mean
-  /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≤ 0.5 px: the model's
-  /// wire within the 2–3 px wire band all along) and this fraction on its own wire.
-  double max_ring_cost_px2 = 0.25;
+  /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≤ 0.45 px: the model's
+  /// wire within the 2–3 px wire band all along; on the phantoms the fits found 2–5 px off
+  /// cost ≥ 0.24 px², the right ones ≤ 0.2) and this fraction on its own wire.
+  double max_ring_cost_px2 = 0.2;
   double min_ring_on_wire_for_center = 0.9;
 };
 

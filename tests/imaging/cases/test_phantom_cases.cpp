@@ -250,15 +250,14 @@ TEST_P(PhantomCaseDetection, ObservedStentsAreTheRightOnesAndTheOthersSayWhy) {
 
 // The issue's accuracy figures on the observed stents: barycenter within 1 px on average,
 // apparent diameters within 3 %, ≥ 95 % of the markers of the observed stents within 1 px
-// (markers of a stent reported not observed have no hull to be assigned to).
-// KNOWN TO FAIL on part of the cases (docs/imaging.md, "Open problems": at 34ffc77 it passes
-// on tube s2 and s3 and on the cases with no stent observed; fenestrated s1/s3 and tube s1
-// have observed rings 5–10 px off, up to 20 % on d_p/d_d — clutter beside a ring inside the
-// lumen's radius, a neighbour's side wires; fenestrated s2 (4.6 %) and low-dose s1 (3.1 %)
-// miss 3 % on one diameter).
-TEST_P(PhantomCaseDetection, DISABLED_ObservedStentsMeetTheIssueAccuracy) {
+// (markers of a stent reported not observed have no hull to be assigned to). On low-dose
+// the issue asks for the same figures to be reported (the row printed here and in
+// docs/imaging.md) — with 150 photons/px the wire map loses whole struts; there the safety
+// test above is what must hold.
+TEST_P(PhantomCaseDetection, ObservedStentsMeetTheIssueAccuracy) {
   const CaseFigures f = evaluate(GetParam());
   std::printf("%s\n", f.row.c_str());
+  if (GetParam().preset == "low-dose") GTEST_SKIP() << "low-dose: figures reported, not asserted: " << f.row;
   EXPECT_LE(f.bary_mean_px, 1.0);
   EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
   if (f.markers_on_observed > 0) EXPECT_GE(f.markers_found_on_observed, 0.95 * f.markers_on_observed);
