@@ -53,6 +53,13 @@ void write_debug_image(const std::string& path, const Image2D& view, const Detec
       auto& px = img.at<cv::Vec3b>(static_cast<int>(p.y()), static_cast<int>(p.x()));
       for (int k = 0; k < 3; ++k) px[k] = static_cast<std::uint8_t>(0.4 * px[k] + 0.6 * c[k]);
     }
+    // The fitted ring model's wire, thin and light: where it runs off the tinted wire, the
+    // model (and so the barycenter taken from it) is off.
+    if (o.model_wire_px.size() >= 2) {
+      std::vector<cv::Point> model;
+      for (const Vec2& p : o.model_wire_px) model.push_back(fx(p));
+      cv::polylines(img, model, true, 0.5 * c + cv::Scalar(127, 127, 127), 1, cv::LINE_AA, kShift);
+    }
     std::vector<cv::Point> hull;
     for (const Vec2& p : o.hull_px) hull.push_back(fx(p));
     cv::polylines(img, hull, true, c, 1, cv::LINE_AA, kShift);

@@ -1,6 +1,6 @@
 #pragma once
 // The detection debug image: the view with, per observed stent, its wire pixels tinted,
-// convex hull, barycenter, proximal/distal diameter chords, markers and index drawn over it
+// its fitted ring model's wire (thin, light), convex hull, barycenter, proximal/distal diameter chords, markers and index drawn over it
 // (and the projected centerline lines), written as an 8-bit colour PNG.
 #include <string>
 #include <vector>

@@ -7,9 +7,6 @@
 #include <cstdlib>
 #include <limits>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <Eigen/Geometry>
 
 #include "core/error.hpp"
@@ -184,49 +181,14 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<std::vector<int>> ambiguous;
   const std::vector<std::vector<int>> owned =
       assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px, grow, &ambiguous);
-  const bool debug = std::getenv("EVAR_RING_DEBUG") != nullptr;
-  if (debug) {
-    cv::Mat img(map.height, map.width, CV_8UC3);
-    for (int v = 0; v < map.height; ++v)
-      for (int u = 0; u < map.width; ++u) {
-        const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
-        const int x = map.wire[g] ? 90 : 200;
-        img.at<cv::Vec3b>(v, u) = cv::Vec3b(x, x, x);
-      }
-    const cv::Scalar colours[] = {{0, 0, 255}, {0, 200, 0}, {255, 0, 0}, {0, 200, 255}, {255, 0, 255}, {255, 255, 0}};
-    for (std::size_t i = 0; i < fits.size(); ++i) {
-      for (int g : owned[i]) cv::circle(img, {g % map.width, g / map.width}, 0, colours[i % 6] * 0.6, -1);
-      std::vector<cv::Point> pts;
-      for (const Vec2& q : fits[i].curve_px) pts.emplace_back(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
-      if (!pts.empty()) cv::polylines(img, pts, true, colours[i % 6], 1);
-      cv::putText(img, std::to_string(i), {static_cast<int>(fits[i].center_px.x()), static_cast<int>(fits[i].center_px.y())},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.4, colours[i % 6]);
-    }
-    if (const char* crop = std::getenv("EVAR_RING_DEBUG_CROP")) {
-      int u0 = 0, v0 = 0, w = 0, h = 0;
-      if (std::sscanf(crop, "%d,%d,%d,%d", &u0, &v0, &w, &h) == 4) {
-        cv::Mat c = img(cv::Rect(u0, v0, w, h)).clone();
-        // The view itself beside it.
-        cv::Mat view(h, w, CV_8UC3);
-        for (int v = 0; v < h; ++v)
-          for (int u = 0; u < w; ++u) {
-            const float x = map.normalized[static_cast<std::size_t>(u0 + u) + static_cast<std::size_t>(map.width) * (v0 + v)];
-            const int g = std::clamp(static_cast<int>(255.0f * (x - 0.5f) / 0.6f), 0, 255);
-            view.at<cv::Vec3b>(v, u) = cv::Vec3b(g, g, g);
-          }
-        cv::hconcat(c, view, img);
-        cv::resize(img, img, {}, 3.0, 3.0, cv::INTER_NEAREST);
-      }
-    }
-    cv::imwrite(std::getenv("EVAR_RING_DEBUG"), img);
-  }
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
-    if (debug)
-      std::fprintf(stderr, "ring %zu: fitted %d cost %.2f on_wire %.2f own %.2f in_view %.2f R %.2f h %.2f px %zu amb %zu old '%s'\n", i,
-                   f.fitted, f.cost, f.on_wire, f.on_own_wire, f.in_view, f.radius_mm, f.height_mm, owned[i].size(), ambiguous[i].size(),
-                   r.reason.substr(0, 50).c_str());
+    if (f.fitted)
+      log::debug("ring fit: stent ", i, ": cost ", fmt(f.cost, 2), " px², ", fmt(100.0 * f.on_own_wire, 0),
+                 " % on its own wire, ", fmt(100.0 * f.in_view, 0), " % in view, R ", fmt(f.radius_mm, 2), " mm, h ",
+                 fmt(f.height_mm, 2), " mm, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
+                 f.reason.empty() ? "" : ": ", f.reason);
     if (!f.fitted) continue;
     // Leg stents keep the separation's answer: in the trunk the legs' small rings cross each
     // other and the main body's in projection, and a fit there can sit on the other leg's
@@ -350,6 +312,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       o.proximal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
       o.distal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
       o.barycenter_px = r.center_px;
+      o.model_wire_px = r.model_curve_px;
     }
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =

@@ -124,10 +124,12 @@ struct StentObservation {
   bool observed = false;
   std::string reason;               ///< "" when observed
   std::vector<Vec2> hull_px;        ///< convex hull of the wire pixels, counter-clockwise
-  /// 2D barycenter: the area centroid of the hull polygon (the method's definition). For a
-  /// ring it deviates from the projected wire centroid by the hull's asymmetry: a rotated
-  /// Z-ring's hull is a trapezoid with parallel sides a, b (the apex sets' widths) and
-  /// height h, whose centroid sits h·(a−b)/(6(a+b)) towards the wider end.
+  /// 2D barycenter. Where a ring model fits the wire closely (model_wire_px not empty): the
+  /// projection of the fitted model's barycenter (its wire centroid), which is what Stage 1
+  /// needs. Else the area centroid of the hull polygon (the method's definition), which
+  /// deviates from the projected wire centroid by the hull's asymmetry: a rotated Z-ring's
+  /// hull is a trapezoid with parallel sides a, b (the apex sets' widths) and height h, whose
+  /// centroid sits h·(a−b)/(6(a+b)) towards the wider end.
   Vec2 barycenter_px = Vec2::Zero();
   Vec2 axis_direction_px = Vec2::Zero();  ///< unit, projected stent axis, proximal -> distal
   double proximal_diameter_px = 0.0;  ///< apparent width across the axis at the proximal end,
@@ -135,6 +137,10 @@ struct StentObservation {
   Vec2 proximal_center_px = Vec2::Zero();  ///< middle of the measured proximal chord
   Vec2 distal_center_px = Vec2::Zero();
   std::vector<Vec2> wire_pixels_px;   ///< centres of its wire-map pixels
+  /// The fitted ring model's projected wire (ring_fit.hpp), in wire order, where the model
+  /// fits closely enough to give the barycenter, hull and diameters; empty otherwise (then
+  /// they come from the wire pixels' hull, the method's definition).
+  std::vector<Vec2> model_wire_px;
   std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it
   /// For each of markers_px, the index of the expected marker it was matched to
   /// (ExpectedStent::marker_positions_mm), or −1 when only the count was known.

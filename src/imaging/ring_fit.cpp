@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -620,7 +619,8 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       double ambiguity = 0.0;
       const double lateral_mm = b == 0 ? 0.0 : 0.6 * main_radius_mm;
       const std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity);
-      if (std::getenv("EVAR_RING_DEBUG")) std::fprintf(stderr, "branch %zu line %d ambiguity %.2f\n", b, path_index, ambiguity);
+      log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
+                 " px²");
       for (std::size_t k = 0; k < chain.size(); ++k) {
         const std::size_t i = static_cast<std::size_t>(chain[k]);
         if (starts.empty()) {
