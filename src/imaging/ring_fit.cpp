@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -206,6 +208,37 @@ Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Para
   return v[best];
 }
 
+// Worker threads for `n` independent fits: one per core, at most n — and one for fewer than
+// kParallelFrom: a single-branch device's rings take ~30 ms in all, and short-lived threads'
+// own malloc arenas made the next view's filters fault their multi-MB buffers in again
+// (1024² tube view: wire map 30 -> 120 ms, measured with and without MALLOC_ARENA_MAX=1).
+constexpr std::size_t kParallelFrom = 12;
+std::size_t worker_count(std::size_t n) {
+  if (n < kParallelFrom) return 1;
+  return std::max<std::size_t>(1, std::min<std::size_t>(n, std::thread::hardware_concurrency()));
+}
+
+// f(k, worker) for k in [0, n), on worker_count(n) threads (rings are fitted independently;
+// each writes only its own slots, so the result does not depend on the threads). `worker`
+// indexes scratch buffers the caller allocated beforehand: large buffers allocated in
+// short-lived threads made the next view's filters fault their pages in again.
+template <class F>
+void for_each_index(std::size_t n, F&& f) {
+  const std::size_t threads = worker_count(n);
+  if (threads <= 1) {
+    for (std::size_t k = 0; k < n; ++k) f(k, std::size_t{0});
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&](std::size_t worker) {
+    for (std::size_t k = next++; k < n; k = next++) f(k, worker);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+}
+
 // Lumen radius of the path at point index i (0 = unknown).
 double lumen_at(const ProjectedPath& path, std::size_t i) { return path.radius_mm.empty() ? 0.0 : path.radius_mm[i]; }
 
@@ -356,9 +389,19 @@ std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) {
   return out;
 }
 
-// Marks the wire pixels within `reach_px` of the polyline `curve` (closed) in `mask`.
-void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_px, std::vector<char>& mask) {
+// Marks the wire pixels within `reach_px` of the polyline `curve` (closed) in `mask`; with a
+// `window` (u0, v0, u1, v1), only there (a ring's refit sees its own window only).
+void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_px, std::vector<char>& mask,
+               const std::array<int, 4>* window = nullptr) {
   const int r = static_cast<int>(std::ceil(reach_px));
+  if (window) {
+    double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
+    for (const Vec2& q : curve) {
+      umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
+      vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
+    }
+    if (umax + r < (*window)[0] || umin - r > (*window)[2] || vmax + r < (*window)[1] || vmin - r > (*window)[3]) return;
+  }
   for (std::size_t k = 0; k < curve.size(); ++k) {
     const Vec2 a = curve[k], b = curve[(k + 1) % curve.size()];
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
@@ -475,12 +518,12 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
       Profile prof;
       prof.cost.assign(n_s, 0.0f);
       prof.lateral_px.assign(n_s, Vec2::Zero());
-      for (std::size_t j = 0; j < n_s; ++j) {
+      for_each_index(n_s, [&](std::size_t j, std::size_t) {
         const Vec2 at = path_px_at(path, s_front + j * kStepMm);
         RingSetup setup;
         if (!set_up(ctx, static_cast<std::size_t>(chain[k]), path_index, at, 0.45, setup).empty()) {
           prof.cost[j] = static_cast<float>(setup.prob.tau_px * setup.prob.tau_px);
-          continue;
+          return;
         }
         RingProblem light = setup.prob;
         light.local.clear();
@@ -501,7 +544,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
               }
             }
         prof.cost[j] = static_cast<float>(std::min(best, 9.0));  // a ring that cannot be there costs as one on no wire
-      }
+      });
       profiles.push_back(std::move(prof));
       shape_key.push_back(k);
     }
@@ -565,11 +608,11 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   const WireDistance all(map);
   if (ctx.branches.size() == 1) {
     // One branch: the separation's span fit placed the rings.
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_index(n, [&](std::size_t i, std::size_t) {
       fits[i].reason = set_up(ctx, i, start[i].path, start[i].center_px, 0.45, setups[i]);
       fits[i].fitted = fits[i].reason.empty();
       if (fits[i].fitted) search(setups[i], all, nullptr);
-    }
+    });
   } else {
     // Branches in turn, main first, then the legs with the most stents first: each chain
     // slides along its line on the wire the chains before it leave.
@@ -621,20 +664,20 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       const std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity);
       log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
                  " px²");
-      for (std::size_t k = 0; k < chain.size(); ++k) {
+      for_each_index(chain.size(), [&](std::size_t k, std::size_t) {
         const std::size_t i = static_cast<std::size_t>(chain[k]);
         if (starts.empty()) {
           fits[i].reason = "no ring model (device wire, projection or 3D centerline unknown)";
-          continue;
+          return;
         }
         fits[i].reason = set_up(ctx, i, path_index, starts[k], 0.45, setups[i]);
         fits[i].fitted = fits[i].reason.empty();
-        if (!fits[i].fitted) continue;
+        if (!fits[i].fitted) return;
         search(setups[i], rest, nullptr);
         if (ambiguity < 0.5)
           fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
                                "half a stent or more away: ", ambiguity, " px² apart)");
-      }
+      });
       for (int i : chain)
         if (fits[static_cast<std::size_t>(i)].fitted)
           mark_near(map, curve_of(setups[static_cast<std::size_t>(i)], ctx.stents[static_cast<std::size_t>(i)]), 1.5, taken);
@@ -649,11 +692,16 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   for (std::size_t i = 0; i < n; ++i)
     if (fits[i].fitted) order.push_back(i);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return setups[a].cost < setups[b].cost; });
-  for (std::size_t i : order) {
-    if (setups[i].cost <= 0.25) continue;  // already on its wire to a quarter pixel
-    std::vector<char> taken(map.wire.size(), 0), own(map.wire.size(), 0);
+  // (Against the first pass's curves, so that the refits are independent of their order.)
+  const std::vector<std::vector<Vec2>> first_curves = curves;
+  std::vector<std::vector<char>> scratch(worker_count(order.size()), std::vector<char>(map.wire.size(), 0));
+  for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
+    const std::size_t i = order[k];
+    if (setups[i].cost <= 0.25) return;  // already on its wire to half a pixel rms
+    std::vector<char>& taken = scratch[worker];
+    std::fill(taken.begin(), taken.end(), 0);
     for (std::size_t j : order)
-      if (j != i && setups[j].cost < setups[i].cost) mark_near(map, curves[j], near_px, taken);
+      if (j != i && setups[j].cost < setups[i].cost) mark_near(map, first_curves[j], near_px, taken, &setups[i].window);
     const WireDistance rest(map, &taken, &setups[i].window);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
@@ -663,16 +711,19 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       setups[i] = trial;
       curves[i] = curve_of(setups[i], ctx.stents[i]);
     }
-  }
+  });
 
   // Choose among each ring's local optima by both sides: its wire on the wire (chamfer, with
   // the others' wire taken away) and the free wire inside it that it leaves unexplained.
-  for (std::size_t i : order) {
+  const std::vector<std::vector<Vec2>> refit_curves = curves;
+  for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
+    const std::size_t i = order[k];
     RingSetup& s = setups[i];
-    if (s.candidates.size() < 2) continue;
-    std::vector<char> taken(map.wire.size(), 0);
+    if (s.candidates.size() < 2) return;
+    std::vector<char>& taken = scratch[worker];
+    std::fill(taken.begin(), taken.end(), 0);
     for (std::size_t j : order)
-      if (j != i) mark_near(map, curves[j], near_px, taken);
+      if (j != i) mark_near(map, refit_curves[j], near_px, taken, &setups[i].window);
     const WireDistance rest(map, &taken, &setups[i].window);
     double best = std::numeric_limits<double>::infinity();
     for (const auto& cand : s.candidates) {
@@ -685,11 +736,12 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         curves[i] = c;
       }
     }
-  }
+  });
 
-  for (std::size_t i = 0; i < n; ++i) {
+  if (scratch.size() < worker_count(n)) scratch.resize(worker_count(n), std::vector<char>(map.wire.size(), 0));
+  for_each_index(n, [&](std::size_t i, std::size_t worker) {
     RingFit& fit = fits[i];
-    if (!fit.fitted) continue;
+    if (!fit.fitted) return;
     const RingSetup& s = setups[i];
     const RingProblem::Pose pose = s.prob.pose(s.x);
     fit.cost = s.prob.cost(s.x, all);
@@ -701,9 +753,10 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.curve_px = curves[i];
     // On its own wire: with the wire the other fitted rings pass over taken away (a ring
     // slid half onto its neighbour's wire is on wire, but not on its own).
-    std::vector<char> taken(map.wire.size(), 0);
+    std::vector<char>& taken = scratch[worker];
+    std::fill(taken.begin(), taken.end(), 0);
     for (std::size_t j = 0; j < n; ++j)
-      if (j != i && fits[j].fitted) mark_near(map, curves[j], near_px, taken);
+      if (j != i && fits[j].fitted) mark_near(map, curves[j], near_px, taken, &setups[i].window);
     const WireDistance own(map, &taken, &setups[i].window);
     int on = 0, on_own = 0, in = 0;
     for (const Vec2& q : fit.curve_px) {
@@ -720,7 +773,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
     fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
     fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
-  }
+  });
   return fits;
 }
 
@@ -730,8 +783,14 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   const std::size_t n = rings.size();
   std::vector<std::vector<int>> out(n);
   if (ambiguous) ambiguous->assign(n, {});
-  // Per wire pixel: nearest and second-nearest ring distances.
-  const std::size_t total = map.wire.size();
+  // Per wire pixel: nearest and second-nearest ring distances, over the band's box (every
+  // wire pixel is inside it; full-image buffers here cost page faults in the next view).
+  const int bw = map.roi_width, bh = map.roi_height;
+  const std::size_t total = static_cast<std::size_t>(bw) * bh;
+  auto local = [&](int u, int v) { return static_cast<std::size_t>(u - map.roi_u0) + static_cast<std::size_t>(bw) * (v - map.roi_v0); };
+  auto global = [&](std::size_t l) {
+    return static_cast<int>(map.roi_u0 + static_cast<int>(l % bw)) + map.width * (map.roi_v0 + static_cast<int>(l / bw));
+  };
   std::vector<float> d1(total, std::numeric_limits<float>::infinity()), d2(total, std::numeric_limits<float>::infinity());
   std::vector<int> r1(total, -1);
   const double max_grow = grow_px.empty() ? 0.0 : *std::max_element(grow_px.begin(), grow_px.end());
@@ -744,10 +803,10 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
       umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
       vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
     }
-    const int u0 = std::max(0, static_cast<int>(std::floor(umin)) - pad);
-    const int v0 = std::max(0, static_cast<int>(std::floor(vmin)) - pad);
-    const int u1 = std::min(map.width - 1, static_cast<int>(std::ceil(umax)) + pad);
-    const int v1 = std::min(map.height - 1, static_cast<int>(std::ceil(vmax)) + pad);
+    const int u0 = std::max(map.roi_u0, static_cast<int>(std::floor(umin)) - pad);
+    const int v0 = std::max(map.roi_v0, static_cast<int>(std::floor(vmin)) - pad);
+    const int u1 = std::min(map.roi_u0 + bw - 1, static_cast<int>(std::ceil(umax)) + pad);
+    const int v1 = std::min(map.roi_v0 + bh - 1, static_cast<int>(std::ceil(vmax)) + pad);
     if (u1 <= u0 || v1 <= v0) continue;
     // Sub-pixel curve: rasterise at 4× and take the distance transform there.
     constexpr int kSub = 4;
@@ -763,8 +822,8 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
     cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
-        const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
-        if (!map.wire[g]) continue;
+        if (!map.wire[static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v]) continue;
+        const std::size_t g = local(u, v);
         const int x = (u - u0) * kSub + kSub / 2, y = (v - v0) * kSub + kSub / 2;
         const float d = dst.at<float>(y, x) / kSub;
         if (d < d1[g]) {
@@ -786,7 +845,7 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
       queue.push_back(static_cast<int>(g));
     } else {
       label[g] = -1;
-      if (ambiguous) (*ambiguous)[static_cast<std::size_t>(r1[g])].push_back(static_cast<int>(g));
+      if (ambiguous) (*ambiguous)[static_cast<std::size_t>(r1[g])].push_back(global(g));
     }
   }
   // Where the model is off the ring's real shape (a ring bent or tilted more than the model
@@ -794,14 +853,14 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   // free pixels nearest to this ring and within `grow_px` of it.
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int g = queue[head];
-    const int u = g % map.width, v = g / map.width;
+    const int u = map.roi_u0 + g % bw, v = map.roi_v0 + g / bw;
     for (int dv = -1; dv <= 1; ++dv)
       for (int du = -1; du <= 1; ++du) {
         const int x = u + du, y = v + dv;
-        if ((du == 0 && dv == 0) || x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
-        const std::size_t q = static_cast<std::size_t>(x) + static_cast<std::size_t>(map.width) * y;
+        if ((du == 0 && dv == 0) || x < map.roi_u0 || y < map.roi_v0 || x >= map.roi_u0 + bw || y >= map.roi_v0 + bh) continue;
+        const std::size_t q = local(x, y);
         const int ring = label[static_cast<std::size_t>(g)] - 1;
-        if (!map.wire[q] || label[q] != 0 || r1[q] != ring ||
+        if (!map.wire[static_cast<std::size_t>(x) + static_cast<std::size_t>(map.width) * y] || label[q] != 0 || r1[q] != ring ||
             d1[q] > (static_cast<std::size_t>(ring) < grow_px.size() ? grow_px[static_cast<std::size_t>(ring)] : 0.0))
           continue;
         label[q] = label[static_cast<std::size_t>(g)];
@@ -809,7 +868,7 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
       }
   }
   for (std::size_t g = 0; g < total; ++g)
-    if (label[g] > 0) out[static_cast<std::size_t>(label[g] - 1)].push_back(static_cast<int>(g));
+    if (label[g] > 0) out[static_cast<std::size_t>(label[g] - 1)].push_back(global(g));
   return out;
 }
 
