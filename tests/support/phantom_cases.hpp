@@ -3,6 +3,7 @@
 // evar_add_phantom_cases), for suites built with evar_add_case_test. Header-only.
 #include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <ostream>
 #include <sstream>
@@ -15,7 +16,12 @@ namespace evar::test {
 struct PhantomCaseId {
   std::string preset;
   std::uint64_t seed = 0;
-  std::filesystem::path dir() const { return std::filesystem::path(EVAR_PHANTOM_CASES_DIR) / (preset + "-s" + std::to_string(seed)); }
+  /// EVAR_CASES_DIR (environment) overrides the fixture's directory: cases generated
+  /// elsewhere, e.g. at more seeds (docs/CONTRIBUTING.md).
+  std::filesystem::path dir() const {
+    const char* other = std::getenv("EVAR_CASES_DIR");
+    return std::filesystem::path(other ? other : EVAR_PHANTOM_CASES_DIR) / (preset + "-s" + std::to_string(seed));
+  }
   std::string case_json() const { return (dir() / "case.json").string(); }
   std::string truth_json() const { return (dir() / "truth.json").string(); }
   /// GoogleTest-safe name, e.g. "bifurcated_20_s1".
@@ -37,11 +43,14 @@ inline std::vector<std::string> split_commas(const std::string& s) {
   return out;
 }
 
-/// Every preset × seed the fixture generates, presets in the order of EVAR_PHANTOM_PRESETS.
+/// Every preset × seed the fixture generates, presets in the order of EVAR_PHANTOM_PRESETS;
+/// EVAR_CASES_SEEDS (environment, e.g. "4,5") replaces the seeds, with EVAR_CASES_DIR
+/// pointing where those cases were generated.
 inline std::vector<PhantomCaseId> phantom_cases() {
   std::vector<PhantomCaseId> ids;
+  const char* seeds = std::getenv("EVAR_CASES_SEEDS");
   for (const std::string& preset : split_commas(EVAR_PHANTOM_PRESETS))
-    for (const std::string& seed : split_commas(EVAR_PHANTOM_SEEDS)) ids.push_back({preset, std::stoull(seed)});
+    for (const std::string& seed : split_commas(seeds ? seeds : EVAR_PHANTOM_SEEDS)) ids.push_back({preset, std::stoull(seed)});
   return ids;
 }
 
