@@ -12,3 +12,7 @@ endforeach()
 if(TARGET bench_vessel)
   target_link_libraries(bench_vessel PRIVATE evar::io)
 endif()
+# The imaging benchmarks render their views with the phantom module and read devices through io.
+if(TARGET bench_imaging)
+  target_link_libraries(bench_imaging PRIVATE evar::phantom evar::io)
+endif()

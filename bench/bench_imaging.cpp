@@ -1,15 +1,30 @@
-// Speed of detect_stents on a 1024 × 1024 view (target < 200 ms, docs/PERFORMANCE.md):
-// a straight main body of 8 Z-rings (28 mm, 15 mm high, 6 peaks, 2 mm gaps) and 4 markers,
-// at 5.5 px/mm (magnification 1.65, pitch 0.3 mm), with background variation and noise;
-// the markers are given by position (assignment to expected markers included).
+// Speed of detect_stents (target < 200 ms for a 1024 × 1024 view, docs/PERFORMANCE.md).
+//
+// BM_DetectStents1024: a hand-drawn view with a hand-made context that has no projection,
+// wire lengths or 3D path, so no ring models: it measures wire map + separation (+ measures)
+// only, not the ring fit. A straight main body of 8 Z-rings (28 mm, 15 mm high, 6 peaks,
+// 2 mm gaps) and 4 markers, at 5.5 px/mm (magnification 1.65, pitch 0.3 mm), with
+// background variation and noise; the markers are given by position (assignment to
+// expected markers included).
+//
+// BM_DetectStentsRendered1024 / BM_DetectStentsBifurcated20: views rendered by
+// phantom::render_fluoro and contexts from build_detection_context (camera, device,
+// centerline), i.e. the full path the CLI runs, ring fit included.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
+#include <string>
 
+#include "carm/carm_geometry.hpp"
 #include "core/log.hpp"
+#include "device/device.hpp"
+#include "imaging/context.hpp"
 #include "imaging/detection.hpp"
 #include "imaging/vesselness.hpp"
+#include "io/json_io.hpp"
+#include "phantom/config.hpp"
+#include "phantom/fluoro.hpp"
 
 using namespace evar;
 using namespace evar::imaging;
@@ -103,6 +118,135 @@ void BM_DetectStents1024(benchmark::State& state) {
   state.counters["observed"] = observed;
 }
 BENCHMARK(BM_DetectStents1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+}  // namespace
+
+namespace {
+
+// A built-in device, unloaded, laid straight along the patient's axis (its +z, proximal ->
+// distal, to the feet; +x to the patient's right) with its middle at the isocenter, rendered
+// at 3000 photons/px (Poisson) through a 320 × 220 mm water abdomen by phantom::default_carm()
+// with a 1024² detector at its 0.388 mm pitch (a 40 cm panel; 4.96 px/mm at the isocenter,
+// a 206 mm field: the 170 mm bifurcated device fits).
+struct RenderedFixture {
+  Image2D view;
+  DetectionContext ctx;
+  int stents = 0;
+
+  RenderedFixture(const std::string& device_name, int size_px, double primary_deg, double secondary_deg,
+                  std::uint64_t seed) {
+    const device::Device dev =
+        device::build_device(io::read_device(std::string(EVAR_DATA_DIR) + "/devices/" + device_name + ".json"));
+    stents = static_cast<int>(dev.stents.size());
+    Mat3 R = Mat3::Zero();  // device -> world (LPS), det +1
+    R(0, 0) = -1.0;
+    R(1, 1) = 1.0;
+    R(2, 2) = -1.0;
+    const auto& br = dev.spec.branches;
+    double zmax = 0.0;
+    for (const auto& b : br) zmax = std::max({zmax, b.start_mm.z(), b.end_mm.z()});
+    const Vec3 offset = -(R * Vec3(0.0, 0.0, 0.5 * zmax));
+    auto world = [&](const Vec3& x) { return Vec3(offset + R * x); };
+
+    phantom::FluoroScene scene;
+    for (const auto& st : dev.stents) {
+      phantom::WireObject w;
+      for (const Vec3& p : device::wire_in_device(st, 0.2)) w.points_mm.push_back(world(p));
+      w.radius_mm = 0.5 * dev.spec.wire.diameter_mm;
+      scene.wires.push_back(std::move(w));
+      for (const Vec3& m : st.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
+      for (const auto& fen : st.fenestrations)
+        for (const Vec3& m : fen.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
+      phantom::ShellObject fabric;
+      fabric.center_mm = world(st.frame.origin);
+      fabric.axis = R * st.frame.rotation.col(2);
+      fabric.radius_mm = st.radius_mm;
+      fabric.half_height_mm = 0.5 * st.height_mm + 1.0;
+      scene.fabric.push_back(fabric);
+    }
+    phantom::SolidObject abdomen;
+    abdomen.cylinder = true;
+    abdomen.semi_axes_mm = Vec3(160.0, 110.0, 300.0);
+    scene.background.push_back(abdomen);
+
+    io::CarmParams carm = phantom::default_carm();
+    carm.width_px = carm.height_px = size_px;
+    carm.isocenter_mm = Vec3::Zero();
+    carm.primary_angle_deg = primary_deg;
+    carm.secondary_angle_deg = secondary_deg;
+    const carm::Camera cam = carm::from_carm(carm, "bench view");
+    phantom::RenderParams rp;
+    rp.photons_per_pixel = 3000.0;
+    rp.focal_blur_sigma_px = rp.detector_blur_sigma_px = 0.5;
+    view = phantom::render_fluoro(scene, cam, size_px, size_px, carm.pixel_pitch_mm, rp, seed);
+    view.spacing_mm = Vec2(carm.pixel_pitch_mm, carm.pixel_pitch_mm);
+
+    // The lumen centerline, 1 mm steps, 30 mm beyond the device at both ends: the main
+    // branch (15 mm radius) and, for a bifurcated device, one path per leg that goes on
+    // from the main branch's end along the leg (10 mm radius).
+    Centerline cl;
+    auto extend = [&](CenterlinePath& path, const Vec3& to, double radius_mm) {
+      const Vec3 from = path.points.empty() ? to : path.points.back();
+      const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm())));
+      for (int i = path.points.empty() ? n : 1; i <= n; ++i) {
+        path.points.push_back(from + (to - from) * (static_cast<double>(i) / n));
+        path.radius_mm.push_back(radius_mm);
+      }
+    };
+    auto beyond = [&](const io::BranchSpec& b, double mm, bool end) {
+      const Vec3 dir = (b.end_mm - b.start_mm).normalized();
+      return world(end ? Vec3(b.end_mm + mm * dir) : Vec3(b.start_mm - mm * dir));
+    };
+    for (std::size_t leg = br.size() == 1 ? 0 : 1; leg < br.size(); ++leg) {
+      CenterlinePath path;
+      extend(path, beyond(br[0], 30.0, false), 15.0);
+      if (leg == 0) {
+        extend(path, beyond(br[0], 30.0, true), 15.0);
+      } else {
+        extend(path, world(br[0].end_mm), 15.0);
+        extend(path, world(br[leg].start_mm), 10.0);
+        extend(path, beyond(br[leg], 30.0, true), 10.0);
+      }
+      cl.paths.push_back(std::move(path));
+    }
+    ctx = build_detection_context(dev, cl, cam, size_px, size_px, "bench " + device_name);
+    ctx.marker_diameter_mm = 1.0;  // the rendered gold balls
+  }
+};
+
+// Times detect_stents on `f`; `all_observed`: skips with an error unless every stent is
+// observed (checked once, before the timing).
+void run_rendered(benchmark::State& state, const RenderedFixture& f, bool all_observed) {
+  if (std::getenv("EVAR_BENCH_VERBOSE")) log::set_level(log::Level::Debug);
+  int observed = 0;
+  for (const auto& o : detect_stents(f.view, f.ctx)) observed += o.observed;
+  state.counters["observed"] = observed;
+  state.counters["stents"] = f.stents;
+  if (all_observed && observed != f.stents) {
+    state.SkipWithError(("expected all " + std::to_string(f.stents) + " stents observed, found " +
+                         std::to_string(observed)).c_str());
+    return;
+  }
+  for (auto _ : state) {
+    const auto obs = detect_stents(f.view, f.ctx);
+    benchmark::DoNotOptimize(obs.data());
+  }
+}
+
+// tube-26 (8 Z-rings, 6 peaks) near AP (LAO -2 CRAN 3, as test_rendered_views' TubeNearAp seed 1).
+void BM_DetectStentsRendered1024(benchmark::State& state) {
+  static const RenderedFixture f("tube-26", 1024, -2.0, 3.0, 1);
+  run_rendered(state, f, true);
+}
+BENCHMARK(BM_DetectStentsRendered1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+// bifurcated-28-20 (20 M-rings on main + 2 legs) near AP (LAO 2 CAUD 2, test_rendered_views'
+// DISABLED_Bifurcated20 first view): not every stent is observed yet (docs/imaging.md).
+void BM_DetectStentsBifurcated20(benchmark::State& state) {
+  static const RenderedFixture f("bifurcated-28-20", 1024, 2.0, -2.0, 1);
+  run_rendered(state, f, false);
+}
+BENCHMARK(BM_DetectStentsBifurcated20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
