@@ -131,7 +131,7 @@ namespace {
 struct RenderedFixture {
   Image2D view;
   DetectionContext ctx;
-  int stents = 0;
+  int stents = 0, observed = 0;  ///< device stents; observed by one detect_stents run (before timing)
 
   RenderedFixture(const std::string& device_name, int size_px, double primary_deg, double secondary_deg,
                   std::uint64_t seed) {
@@ -211,20 +211,19 @@ struct RenderedFixture {
     }
     ctx = build_detection_context(dev, cl, cam, size_px, size_px, "bench " + device_name);
     ctx.marker_diameter_mm = 1.0;  // the rendered gold balls
+    for (const auto& o : detect_stents(view, ctx)) observed += o.observed;
   }
 };
 
-// Times detect_stents on `f`; `all_observed`: skips with an error unless every stent is
-// observed (checked once, before the timing).
+// Times detect_stents on `f`; `all_observed`: skips with an error unless the fixture's
+// untimed run observed every stent.
 void run_rendered(benchmark::State& state, const RenderedFixture& f, bool all_observed) {
   if (std::getenv("EVAR_BENCH_VERBOSE")) log::set_level(log::Level::Debug);
-  int observed = 0;
-  for (const auto& o : detect_stents(f.view, f.ctx)) observed += o.observed;
-  state.counters["observed"] = observed;
+  state.counters["observed"] = f.observed;
   state.counters["stents"] = f.stents;
-  if (all_observed && observed != f.stents) {
+  if (all_observed && f.observed != f.stents) {
     state.SkipWithError(("expected all " + std::to_string(f.stents) + " stents observed, found " +
-                         std::to_string(observed)).c_str());
+                         std::to_string(f.observed)).c_str());
     return;
   }
   for (auto _ : state) {
