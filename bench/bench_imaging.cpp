@@ -24,6 +24,7 @@
 #include "imaging/vesselness.hpp"
 #include "io/json_io.hpp"
 #include "phantom/config.hpp"
+#include "phantom/device_scene.hpp"
 #include "phantom/fluoro.hpp"
 
 using namespace evar;
@@ -148,26 +149,7 @@ struct RenderedFixture {
     const Vec3 offset = -(R * Vec3(0.0, 0.0, 0.5 * zmax));
     auto world = [&](const Vec3& x) { return Vec3(offset + R * x); };
 
-    phantom::FluoroScene scene;
-    for (const auto& st : dev.stents) {
-      phantom::WireObject w;
-      for (const Vec3& p : device::wire_in_device(st, 0.2)) w.points_mm.push_back(world(p));
-      w.radius_mm = 0.5 * dev.spec.wire.diameter_mm;
-      scene.wires.push_back(std::move(w));
-      for (const Vec3& m : st.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
-      for (const auto& fen : st.fenestrations)
-        for (const Vec3& m : fen.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
-      phantom::ShellObject fabric;
-      fabric.center_mm = world(st.frame.origin);
-      fabric.axis = R * st.frame.rotation.col(2);
-      fabric.radius_mm = st.radius_mm;
-      fabric.half_height_mm = 0.5 * st.height_mm + 1.0;
-      scene.fabric.push_back(fabric);
-    }
-    phantom::SolidObject abdomen;
-    abdomen.cylinder = true;
-    abdomen.semi_axes_mm = Vec3(160.0, 110.0, 300.0);
-    scene.background.push_back(abdomen);
+    const phantom::FluoroScene scene = phantom::unloaded_device_scene(dev, R, offset);
 
     io::CarmParams carm = phantom::default_carm();
     carm.width_px = carm.height_px = size_px;

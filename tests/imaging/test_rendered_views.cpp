@@ -18,6 +18,7 @@
 #include "imaging/measure.hpp"
 #include "io/json_io.hpp"
 #include "phantom/config.hpp"
+#include "phantom/device_scene.hpp"
 #include "phantom/fluoro.hpp"
 
 #include "cases/projected_truth.hpp"
@@ -54,26 +55,7 @@ Figures run_view(const View& vw) {
   const Vec3 offset = iso - R * Vec3(0, 0, 0.5 * zmax);
   auto world = [&](const Vec3& x) { return Vec3(offset + R * x); };
 
-  phantom::FluoroScene scene;
-  for (const auto& st : dev.stents) {
-    phantom::WireObject w;
-    for (const Vec3& p : device::wire_in_device(st, 0.2)) w.points_mm.push_back(world(p));
-    w.radius_mm = 0.5 * dev.spec.wire.diameter_mm;
-    scene.wires.push_back(w);
-    for (const Vec3& m : st.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
-    for (const auto& f : st.fenestrations)
-      for (const Vec3& m : f.markers_mm) scene.markers.push_back({world(st.frame.to_world(m)), 0.5, phantom::mu::kGold});
-    phantom::ShellObject shell;
-    shell.center_mm = world(st.frame.origin);
-    shell.axis = R * st.frame.rotation.col(2);
-    shell.radius_mm = st.radius_mm;
-    shell.half_height_mm = 0.5 * st.height_mm + 1.0;
-    scene.fabric.push_back(shell);
-  }
-  phantom::SolidObject body;  // the abdomen: a water ellipse cylinder 320 × 220 mm
-  body.cylinder = true;
-  body.semi_axes_mm = Vec3(160.0, 110.0, 300.0);
-  scene.background.push_back(body);
+  const phantom::FluoroScene scene = phantom::unloaded_device_scene(dev, R, offset);
 
   io::CarmParams carm = phantom::default_carm();
   carm.isocenter_mm = iso;
