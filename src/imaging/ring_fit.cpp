@@ -135,17 +135,37 @@ struct RingProblem {
     over(std::hypot(x[8], x[9]), 0.0, 0.15);
     return pen;
   }
+  /// Sets the model's samples (and their 1/ρ², ρ their distance from the axis).
+  void set_local(std::vector<Vec3> samples) {
+    local = std::move(samples);
+    inv_rho2.resize(local.size());
+    for (std::size_t k = 0; k < local.size(); ++k)
+      inv_rho2[k] = 1.0 / std::max(1e-12, local[k].x() * local[k].x() + local[k].y() * local[k].y());
+  }
+  // The hot loop: the pose's frame and the projection folded into one 3×4 map of the scaled
+  // local coordinates (sample() is the readable form of the same).
   double cost(const Params& x, const WireDistance& dist) const {
     const Pose p = pose(x);
+    Eigen::Matrix<double, 3, 4> frame;
+    frame << p.e1, p.e2, p.a, p.c;
+    const Eigen::Matrix<double, 3, 4> A = P->leftCols<3>() * frame + (Eigen::Matrix<double, 3, 4>() << Eigen::Matrix3d::Zero(), P->col(3)).finished();
     const double c = std::cos(p.phi), s = std::sin(p.phi);
+    const double r_scale = p.r / radius0_mm, sh = p.h / height0_mm, taper = 2.0 * p.taper / height0_mm;
     double sum = 0.0;
-    for (const Vec3& w : local) {
-      const Vec2 q = sample(p, w, c, s);
-      const double d = std::min(dist.at(q.x(), q.y(), tau_px), tau_px);
+    for (std::size_t k = 0; k < local.size(); ++k) {
+      const Vec3& w = local[k];
+      const double xr = c * w.x() - s * w.y(), yr = s * w.x() + c * w.y();
+      const double sr = r_scale * (1.0 + taper * w.z()) * (1.0 + (p.ex * (xr * xr - yr * yr) + p.ey * 2.0 * xr * yr) * inv_rho2[k]);
+      const double X = sr * xr, Y = sr * yr, Z = sh * w.z();
+      const double hw = A(2, 0) * X + A(2, 1) * Y + A(2, 2) * Z + A(2, 3);
+      const double u = (A(0, 0) * X + A(0, 1) * Y + A(0, 2) * Z + A(0, 3)) / hw;
+      const double v = (A(1, 0) * X + A(1, 1) * Y + A(1, 2) * Z + A(1, 3)) / hw;
+      const double d = std::min(dist.at(u, v, tau_px), tau_px);
       sum += d * d;
     }
     return sum / static_cast<double>(local.size()) + penalty(x);
   }
+  std::vector<double> inv_rho2;  // per sample of `local`
 };
 
 // Nelder–Mead on the 7 parameters from `x0` with initial steps `step`; `evals` at most.
@@ -288,8 +308,9 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   if (a == b) return "no ring model (centerline line too short)";
   RingProblem& prob = out.prob;
   prob.P = &ctx.projection;
-  prob.local.clear();
-  for (std::size_t k = 0; k < st.wire_mm.size(); k += 2) prob.local.push_back(st.wire_mm[k]);  // ~1 mm apart
+  std::vector<Vec3> samples;
+  for (std::size_t k = 0; k < st.wire_mm.size(); k += 2) samples.push_back(st.wire_mm[k]);  // ~1 mm apart
+  prob.set_local(std::move(samples));
   prob.radius0_mm = 0.5 * st.diameter_mm;
   prob.height0_mm = st.height_mm;
   const double lumen = lumen_at(path, near);
@@ -389,19 +410,10 @@ std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) {
   return out;
 }
 
-// Marks the wire pixels within `reach_px` of the polyline `curve` (closed) in `mask`; with a
-// `window` (u0, v0, u1, v1), only there (a ring's refit sees its own window only).
-void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_px, std::vector<char>& mask,
-               const std::array<int, 4>* window = nullptr) {
+// The wire pixels (u + width·v, sorted) within `reach_px` of the polyline `curve` (closed).
+std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve, double reach_px) {
   const int r = static_cast<int>(std::ceil(reach_px));
-  if (window) {
-    double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
-    for (const Vec2& q : curve) {
-      umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
-      vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
-    }
-    if (umax + r < (*window)[0] || umin - r > (*window)[2] || vmax + r < (*window)[1] || vmin - r > (*window)[3]) return;
-  }
+  std::vector<int> out;
   for (std::size_t k = 0; k < curve.size(); ++k) {
     const Vec2 a = curve[k], b = curve[(k + 1) % curve.size()];
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
@@ -413,12 +425,37 @@ void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_
           const int u = cu + du, v = cv + dv;
           if (u < 0 || v < 0 || u >= map.width || v >= map.height) continue;
           if ((Vec2(u, v) - q).squaredNorm() > reach_px * reach_px) continue;
-          const std::size_t g = static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v;
-          if (map.wire[g]) mask[g] = 1;
+          const int g = u + map.width * v;
+          if (map.wire[static_cast<std::size_t>(g)]) out.push_back(g);
         }
     }
   }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
+
+// Marks the wire pixels within `reach_px` of the polyline `curve` (closed) in `mask`.
+void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_px, std::vector<char>& mask) {
+  for (int g : near_pixels(map, curve, reach_px)) mask[static_cast<std::size_t>(g)] = 1;
+}
+
+// The rings' wire pixels near their curves, per ring (empty for rings not fitted), and a
+// mask that sets (`value` 1) or clears (0) the other rings' ones selected by `use`.
+struct NearSets {
+  std::vector<std::vector<int>> pixels;
+  NearSets(const WireMap& map, const std::vector<std::vector<Vec2>>& curves, double reach_px) : pixels(curves.size()) {
+    for_each_index(curves.size(), [&](std::size_t i, std::size_t) {
+      if (!curves[i].empty()) pixels[i] = near_pixels(map, curves[i], reach_px);
+    });
+  }
+  template <class Use>
+  void apply(std::vector<char>& mask, std::size_t except, Use&& use, char value) const {
+    for (std::size_t j = 0; j < pixels.size(); ++j)
+      if (j != except && use(j))
+        for (int g : pixels[j]) mask[static_cast<std::size_t>(g)] = value;
+  }
+};
 
 // The curve of a setup at parameters x.
 std::vector<Vec2> curve_at(const RingSetup& s, const ExpectedStent& st, const Params& x) {
@@ -526,8 +563,9 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
           return;
         }
         RingProblem light = setup.prob;
-        light.local.clear();
-        for (std::size_t m = 0; m < st.wire_mm.size(); m += 5) light.local.push_back(st.wire_mm[m]);  // 2.5 mm apart
+        std::vector<Vec3> coarse;
+        for (std::size_t m = 0; m < st.wire_mm.size(); m += 5) coarse.push_back(st.wire_mm[m]);  // 2.5 mm apart
+        light.set_local(std::move(coarse));
         const Vec2 n(-setup.axis_px.y(), setup.axis_px.x());
         const int lateral_steps = lateral_mm > 0.0 ? 3 : 1;
         const double lateral_step_px = lateral_mm > 0.0 ? lateral_mm * setup.ppm / lateral_steps : 0.0;
@@ -695,14 +733,15 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   // (Against the first pass's curves, so that the refits are independent of their order.)
   const std::vector<std::vector<Vec2>> first_curves = curves;
   std::vector<std::vector<char>> scratch(worker_count(order.size()), std::vector<char>(map.wire.size(), 0));
+  const NearSets first_near(map, first_curves, near_px);
   for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
     const std::size_t i = order[k];
     if (setups[i].cost <= 0.25) return;  // already on its wire to half a pixel rms
-    std::vector<char>& taken = scratch[worker];
-    std::fill(taken.begin(), taken.end(), 0);
-    for (std::size_t j : order)
-      if (j != i && setups[j].cost < setups[i].cost) mark_near(map, first_curves[j], near_px, taken, &setups[i].window);
+    std::vector<char>& taken = scratch[worker];  // all clear between rings
+    const auto better = [&](std::size_t j) { return setups[j].cost < setups[i].cost; };
+    first_near.apply(taken, i, better, 1);
     const WireDistance rest(map, &taken, &setups[i].window);
+    first_near.apply(taken, i, better, 0);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
     search(trial, rest, &warm);
@@ -715,15 +754,14 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
   // Choose among each ring's local optima by both sides: its wire on the wire (chamfer, with
   // the others' wire taken away) and the free wire inside it that it leaves unexplained.
-  const std::vector<std::vector<Vec2>> refit_curves = curves;
+  const NearSets refit_near(map, curves, near_px);
   for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
     const std::size_t i = order[k];
     RingSetup& s = setups[i];
     if (s.candidates.size() < 2) return;
     std::vector<char>& taken = scratch[worker];
-    std::fill(taken.begin(), taken.end(), 0);
-    for (std::size_t j : order)
-      if (j != i) mark_near(map, refit_curves[j], near_px, taken, &setups[i].window);
+    const auto any = [](std::size_t) { return true; };
+    refit_near.apply(taken, i, any, 1);
     const WireDistance rest(map, &taken, &setups[i].window);
     double best = std::numeric_limits<double>::infinity();
     for (const auto& cand : s.candidates) {
@@ -736,9 +774,11 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         curves[i] = c;
       }
     }
+    refit_near.apply(taken, i, any, 0);
   });
 
   if (scratch.size() < worker_count(n)) scratch.resize(worker_count(n), std::vector<char>(map.wire.size(), 0));
+  const NearSets final_near(map, curves, near_px);
   for_each_index(n, [&](std::size_t i, std::size_t worker) {
     RingFit& fit = fits[i];
     if (!fit.fitted) return;
@@ -754,10 +794,10 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     // On its own wire: with the wire the other fitted rings pass over taken away (a ring
     // slid half onto its neighbour's wire is on wire, but not on its own).
     std::vector<char>& taken = scratch[worker];
-    std::fill(taken.begin(), taken.end(), 0);
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i && fits[j].fitted) mark_near(map, curves[j], near_px, taken, &setups[i].window);
+    const auto any = [](std::size_t) { return true; };
+    final_near.apply(taken, i, any, 1);
     const WireDistance own(map, &taken, &setups[i].window);
+    final_near.apply(taken, i, any, 0);
     int on = 0, on_own = 0, in = 0;
     for (const Vec2& q : fit.curve_px) {
       if (all.inside(q.x(), q.y())) ++in;
