@@ -150,6 +150,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
   const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px);
+  if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) {
