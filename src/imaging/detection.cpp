@@ -224,7 +224,9 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   const auto t0 = std::chrono::steady_clock::now();
   validate(view, ctx);
   const double ppm = typical_px_per_mm(ctx);
-  WireMap map = compute_wire_map(view, ctx, params, ppm);
+  // One wire map per thread, kept between views: its buffers (≈ 20 MB at 1024²) are reused.
+  thread_local WireMap map;
+  compute_wire_map(view, ctx, params, ppm, map);
   // Straight runs that cannot be a strut (vertebral end plates, edges) are not stent wire.
   {
     double max_strut_mm = 0.0, min_diameter_mm = std::numeric_limits<double>::infinity(), max_ppm = 0.0;

@@ -57,8 +57,17 @@ double typical_px_per_mm(const DetectionContext& context) {
 
 WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
                          const DetectionParams& params, double px_per_mm) {
-  const auto t0 = Clock::now();
   WireMap map;
+  compute_wire_map(view, context, params, px_per_mm, map);
+  return map;
+}
+
+void compute_wire_map(const Image2D& view, const DetectionContext& context, const DetectionParams& params,
+                      double px_per_mm, WireMap& map) {
+  const auto t0 = Clock::now();
+  map.component_count = 0;
+  map.roi_u0 = map.roi_v0 = map.roi_width = map.roi_height = 0;
+  map.high_threshold = map.low_threshold = 0.0;
   map.width = view.width;
   map.height = view.height;
   const std::size_t n = static_cast<std::size_t>(view.width) * view.height;
@@ -84,7 +93,7 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   map.wire.assign(n, 0);
   map.component.assign(n, 0);
   map.orientation.assign(n, 0.0f);
-  if (roi.area() == 0) return map;  // no centerline inside the image: nothing to find
+  if (roi.area() == 0) return;  // no centerline inside the image: nothing to find
   map.roi_u0 = roi.x;
   map.roi_v0 = roi.y;
   map.roi_width = roi.width;
@@ -136,7 +145,7 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
       vmax = std::max(vmax, x);
     }
   }
-  if (vmax <= 0.0f) return map;
+  if (vmax <= 0.0f) return;
   // Otsu between "wire" and "not wire" among responding pixels: the zero mass (wrong sign
   // of curvature) would otherwise dominate the histogram.
   const float floor = 0.02f * vmax;
@@ -145,7 +154,7 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
     for (int u = 0; u < roi.width; ++u)
       if (row[u] > floor) in_band.push_back(row[u]);  // 0 outside the band
   }
-  if (in_band.size() < 16) return map;
+  if (in_band.size() < 16) return;
   map.high_threshold = otsu_threshold(in_band, vmax);
   map.low_threshold = params.hysteresis_low_ratio * map.high_threshold;
 
@@ -201,7 +210,6 @@ WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
   log::debug("compute_wire_map: ROI ", roi.width, " x ", roi.height, " px; band ", ms(t0, t_band), " ms, background ",
              ms(t_band, t_background), " ms, Frangi ", ms(t_background, t_frangi), " ms, thresholds and hysteresis ",
              ms(t_frangi, t_hysteresis), " ms, orientation ", ms(t_hysteresis, Clock::now()), " ms");
-  return map;
 }
 
 }  // namespace evar::imaging

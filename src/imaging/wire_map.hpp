@@ -33,4 +33,10 @@ double typical_px_per_mm(const DetectionContext& context);
 WireMap compute_wire_map(const Image2D& view, const DetectionContext& context,
                          const DetectionParams& params, double px_per_mm);
 
+/// The same into `map`, reusing its buffers' capacity: a detector that keeps one WireMap
+/// between views makes no new multi-MB buffers (on this VM their page faults cost more
+/// than the filters; docs/PERFORMANCE.md).
+void compute_wire_map(const Image2D& view, const DetectionContext& context, const DetectionParams& params,
+                      double px_per_mm, WireMap& map);
+
 }  // namespace evar::imaging
