@@ -54,6 +54,11 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
     require(path.radius_mm.empty() || path.radius_mm.size() == path.points_px.size(), "detect_stents: centerline line ",
             p, ": expected no lumen radii or one per point, found ", path.radius_mm.size(), " for ", path.points_px.size(),
             " points");
+    require(path.points_mm.empty() || path.points_mm.size() == path.points_px.size(), "detect_stents: centerline line ",
+            p, ": expected no 3D points or one per point, found ", path.points_mm.size(), " for ", path.points_px.size(),
+            " points");
+    for (std::size_t i = 0; i < path.points_mm.size(); ++i)
+      require(path.points_mm[i].allFinite(), "detect_stents: centerline line ", p, " 3D point ", i, " is not finite");
     for (std::size_t i = 0; i < path.radius_mm.size(); ++i)
       require_positive(path.radius_mm[i], cat("detect_stents: centerline line ", p, " point ", i, " radius_mm"));
     for (std::size_t i = 0; i < path.points_px.size(); ++i) {
@@ -81,6 +86,10 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
       prev = st.position_mm;
       require_positive(st.height_mm, cat("detect_stents: stent ", i, " height_mm"));
       require_positive(st.diameter_mm, cat("detect_stents: stent ", i, " diameter_mm"));
+      require(st.peaks >= 0 && (st.wire_mm.empty() || st.peaks >= 1), "detect_stents: stent ", i, " has a wire model of ",
+              st.wire_mm.size(), " points but ", st.peaks, " peaks (expected >= 1)");
+      for (const Vec3& w : st.wire_mm)
+        require(w.allFinite(), "detect_stents: stent ", i, "'s wire model has a non-finite point");
       require(st.marker_positions_mm.empty() || st.marker_positions_mm.size() == static_cast<std::size_t>(st.markers),
               "detect_stents: stent ", i, " has ", st.markers, " marker(s) but ", st.marker_positions_mm.size(),
               " expected marker position(s)");
@@ -89,6 +98,7 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   for (std::size_t i = 0; i < seen.size(); ++i)
     require(seen[i] == 1, "detect_stents: stent ", i, " is listed by ", seen[i], " branches, expected 1");
   require(!ctx.branches.front().stents.empty(), "detect_stents: the main branch has no stent");
+  require(ctx.projection.allFinite(), "detect_stents: the context's projection matrix is not finite");
   require_positive(ctx.wire_diameter_mm, "detect_stents: wire_diameter_mm");
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
 }

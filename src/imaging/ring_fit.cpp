@@ -168,7 +168,7 @@ struct RingProblem {
   std::vector<double> inv_rho2;  // per sample of `local`
 };
 
-// Nelder–Mead on the 7 parameters from `x0` with initial steps `step`; `evals` at most.
+// Nelder–Mead on the kParams parameters from `x0` with initial steps `step`; `evals` at most.
 Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Params& x0, const Params& step, int evals,
                    double* best_cost) {
   std::array<Params, kParams + 1> v;
@@ -641,6 +641,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
                                double near_px) {
   const std::size_t n = ctx.stents.size();
+  require(start.size() == n, "fit_rings: expected one separation start per stent (", n, "), found ", start.size());
   std::vector<RingFit> fits(n);
   std::vector<RingSetup> setups(n);
   const WireDistance all(map);

@@ -301,6 +301,18 @@ TEST(DetectStents, RejectsBadInputClearly) {
   DetectionContext bad = ctx;
   bad.branches[0].stents = {1, 0};  // not proximal -> distal
   EXPECT_THROW(detect_stents(img, bad), Error);
+  // The ring fit's inputs: 3D centerline points must match the projected ones, one by one.
+  DetectionContext short_3d = ctx;
+  short_3d.paths[0].points_mm.assign(short_3d.paths[0].points_px.size() - 1, Vec3::Zero());
+  try {
+    detect_stents(img, short_3d);
+    FAIL() << "3D centerline of the wrong length accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("expected no 3D points or one per point"), std::string::npos) << e.what();
+  }
+  DetectionContext nan_projection = ctx;
+  nan_projection.projection(0, 0) = std::nan("");
+  EXPECT_THROW(detect_stents(img, nan_projection), Error);
 }
 
 namespace {
