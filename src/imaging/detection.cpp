@@ -213,6 +213,9 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.px_per_mm = f.px_per_mm;
     r.sin_tilt = f.sin_tilt;
     r.center_px = f.center_px;
+    // The lumen where the ring was fitted, not where the separation had put it (its device
+    // check's upper bound on the diameter).
+    if (f.lumen_radius_mm > 0.0) r.lumen_radius_mm = f.lumen_radius_mm;
     r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
     r.model_curve_px = f.curve_px;
     if (!f.reason.empty())

@@ -273,6 +273,7 @@ struct RingSetup {
   Params x{};                    // current best
   std::vector<std::pair<Params, double>> candidates;  // the last search's local optima and costs
   std::array<int, 4> window{};   // image box (u0, v0, u1, v1) the ring can reach
+  double widest_lumen_mm = 0.0;  // widest lumen radius over the stent's height at its start (0 = unknown)
   double cost = std::numeric_limits<double>::infinity();
 };
 
@@ -314,6 +315,7 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   prob.radius0_mm = 0.5 * st.diameter_mm;
   prob.height0_mm = st.height_mm;
   const double lumen = lumen_at(path, near);
+  for (std::size_t k = a; k <= b; ++k) out.widest_lumen_mm = std::max(out.widest_lumen_mm, lumen_at(path, k));
   // The wall holds the ring (its wire's centre half a wire inside); 5 % slack for the
   // centerline's radius being the inscribed sphere's.
   prob.max_radius_mm = lumen > 0.0 ? std::max(0.3 * prob.radius0_mm, 1.05 * lumen - 0.5 * ctx.wire_diameter_mm)
@@ -735,11 +737,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   const std::vector<std::vector<Vec2>> first_curves = curves;
   std::vector<std::vector<char>> scratch(worker_count(order.size()), std::vector<char>(map.wire.size(), 0));
   const NearSets first_near(map, first_curves, near_px);
+  std::vector<double> first_cost(n, std::numeric_limits<double>::infinity());  // read while the refits write setups
+  for (std::size_t i : order) first_cost[i] = setups[i].cost;
   for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
     const std::size_t i = order[k];
-    if (setups[i].cost <= 0.25) return;  // already on its wire to half a pixel rms
+    if (first_cost[i] <= 0.25) return;  // already on its wire to half a pixel rms
     std::vector<char>& taken = scratch[worker];  // all clear between rings
-    const auto better = [&](std::size_t j) { return setups[j].cost < setups[i].cost; };
+    const auto better = [&](std::size_t j) { return first_cost[j] < first_cost[i]; };
     first_near.apply(taken, i, better, 1);
     const WireDistance rest(map, &taken, &setups[i].window);
     first_near.apply(taken, i, better, 0);
@@ -814,6 +818,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
     fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
     fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
+    fit.lumen_radius_mm = s.widest_lumen_mm;
   });
   return fits;
 }

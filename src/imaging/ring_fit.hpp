@@ -39,6 +39,7 @@ struct RingFit {
   Vec2 axis_px = Vec2::UnitY(); ///< projected axis direction, unit
   double px_per_mm = 0.0;       ///< image scale at the ring's centre
   double sin_tilt = 0.0;        ///< sine of the axis' angle out of the plane normal to the ray
+  double lumen_radius_mm = 0.0; ///< widest lumen radius over the stent's height where it was fitted (0 = unknown)
 };
 
 /// Fits every stent that has a wire model and a start. `near_px` is the distance within

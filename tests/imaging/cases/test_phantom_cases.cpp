@@ -276,6 +276,19 @@ TEST_P(PhantomCaseDetection, DISABLED_EveryStentIsObserved) {
   EXPECT_LE(f.stents - f.observed, allowed);
 }
 
+// The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
+TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
+  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const DetectedCase a(id), b(id);
+  ASSERT_EQ(a.obs.size(), b.obs.size());
+  for (std::size_t i = 0; i < a.obs.size(); ++i) {
+    EXPECT_EQ(a.obs[i].observed, b.obs[i].observed) << "stent " << i;
+    EXPECT_EQ(a.obs[i].reason, b.obs[i].reason) << "stent " << i;
+    EXPECT_EQ(a.obs[i].barycenter_px, b.obs[i].barycenter_px) << "stent " << i;
+    EXPECT_EQ(a.obs[i].wire_pixels_px.size(), b.obs[i].wire_pixels_px.size()) << "stent " << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(PhantomCases, PhantomCaseDetection, ::testing::ValuesIn(test::phantom_cases()),
                          test::PhantomCaseName());
 
