@@ -717,7 +717,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         search(setups[i], rest, nullptr);
         if (ambiguity < 0.5)
           fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
-                               "half a stent or more away: ", ambiguity, " px² apart)");
+                               "a whole number of stents away: ", ambiguity, " px² apart)");
       });
       for (int i : chain)
         if (fits[static_cast<std::size_t>(i)].fitted)
