@@ -14,6 +14,7 @@
 #include "imaging/line_filter.hpp"
 #include "imaging/markers.hpp"
 #include "imaging/measure.hpp"
+#include "imaging/ring_assign.hpp"
 #include "imaging/ring_fit.hpp"
 #include "imaging/separation.hpp"
 #include "imaging/wire_map.hpp"

@@ -19,6 +19,7 @@
 #include "imaging/context.hpp"
 #include "imaging/detection.hpp"
 #include "imaging/measure.hpp"
+#include "imaging/ring_assign.hpp"
 #include "imaging/ring_fit.hpp"
 #include "imaging/separation.hpp"
 #include "imaging/wire_map.hpp"
