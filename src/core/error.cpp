@@ -1,8 +1,15 @@
 #include "core/error.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace evar {
+
+std::string fixed(double x, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
 
 double require_finite(double value, const std::string& what) {
   if (!std::isfinite(value)) throw Error(cat(what, ": expected a finite number, found ", value));

@@ -16,6 +16,9 @@ public:
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// `x` with `digits` decimals (printf "%.*f"), for figures in messages: fixed(12.345) = "12.3".
+std::string fixed(double x, int digits = 1);
+
 /// Builds a message from any streamable parts: throw Error(cat("found ", n, " peaks")).
 template <class... Parts>
 std::string cat(Parts&&... parts) {

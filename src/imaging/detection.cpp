@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -147,10 +145,18 @@ void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, s
   }
 }
 
-std::string fmt(double x, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
+// Why a fitted ring is not trusted, or "" (then it is observed, unless its device check
+// refuses it later).
+std::string ring_status(const RingFit& f, const DetectionParams& params) {
+  if (!f.reason.empty()) return f.reason;
+  if (f.in_view < 0.95)
+    return cat("outside the field of view (", fixed(100.0 * (1.0 - f.in_view), 0),
+               " % of its fitted ring model is outside the searched band)");
+  if (f.on_own_wire < params.min_ring_on_wire)
+    return cat("its ring model does not fit the wire: ", fixed(100.0 * f.on_own_wire, 0),
+               " % of the fitted model's wire lies on wire no other ring explains, expected >= ",
+               fixed(100.0 * params.min_ring_on_wire, 0), " %");
+  return "";
 }
 
 // Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
@@ -164,10 +170,10 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
-  auto trusted = [&](std::size_t i) {
-    const RingFit& f = fits[i];
-    return f.fitted && f.reason.empty() && f.in_view >= 0.95 && f.on_own_wire >= params.min_ring_on_wire;
-  };
+  std::vector<std::string> status(fits.size());
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (fits[i].fitted) status[i] = ring_status(fits[i], params);
+  auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
   std::vector<double> grow(fits.size(), params.ring_grow_mm * ppm);
   for (const BranchContext& b : ctx.branches)
     for (std::size_t k = 0; k < b.stents.size(); ++k) {
@@ -178,16 +184,13 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     }
   // Nor where another branch's rings lie over it (a leg's gate inside the main body's
   // distal rings): their wire is nearest to it where their own fits are off.
-  auto box = [](const std::vector<Vec2>& c) {
-    Eigen::AlignedBox2d b;
-    for (const Vec2& q : c) b.extend(q);
-    return b;
-  };
+  std::vector<Eigen::AlignedBox2d> box(fits.size());
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    for (const Vec2& q : fits[i].curve_px) box[i].extend(q);
   for (std::size_t i = 0; i < fits.size(); ++i) {
     if (!fits[i].fitted || grow[i] == 0.0) continue;
-    const Eigen::AlignedBox2d bi = box(fits[i].curve_px);
     for (std::size_t j = 0; j < fits.size(); ++j)
-      if (j != i && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && bi.intersects(box(fits[j].curve_px)))
+      if (j != i && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && box[i].intersects(box[j]))
         grow[i] = 0.0;
   }
   std::vector<std::vector<int>> ambiguous;
@@ -197,9 +200,9 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
     if (f.fitted)
-      log::debug("ring fit: stent ", i, ": cost ", fmt(f.cost, 2), " px², ", fmt(100.0 * f.on_own_wire, 0),
-                 " % on its own wire, ", fmt(100.0 * f.in_view, 0), " % in view, R ", fmt(f.radius_mm, 2), " mm, h ",
-                 fmt(f.height_mm, 2), " mm, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
+      log::debug("ring fit: stent ", i, ": cost ", fixed(f.cost, 2), " px², ", fixed(100.0 * f.on_own_wire, 0),
+                 " % on its own wire, ", fixed(100.0 * f.in_view, 0), " % in view, R ", fixed(f.radius_mm, 2), " mm, h ",
+                 fixed(f.height_mm, 2), " mm, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
                  f.reason.empty() ? "" : ": ", f.reason);
     if (!f.fitted) continue;
     // Leg stents keep the separation's answer: in the trunk the legs' small rings cross each
@@ -219,15 +222,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     if (f.lumen_radius_mm > 0.0) r.lumen_radius_mm = f.lumen_radius_mm;
     r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
     r.model_curve_px = f.curve_px;
-    if (!f.reason.empty())
-      r.reason = f.reason;
-    else if (f.in_view < 0.95)
-      r.reason = cat("outside the field of view (", fmt(100.0 * (1.0 - f.in_view), 0), " % of its fitted ring model is outside the searched band)");
-    else if (f.on_own_wire < params.min_ring_on_wire)
-      r.reason = cat("its ring model does not fit the wire: ", fmt(100.0 * f.on_own_wire, 0),
-                     " % of the fitted model's wire lies on wire no other ring explains, expected >= ", fmt(100.0 * params.min_ring_on_wire, 0), " %");
-    else
-      r.reason.clear();
+    r.reason = status[i];
   }
 }
 

@@ -402,15 +402,16 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
   }
 }
 
-// The projected model wire of a setup's current pose, every sample of the device's wire.
-std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) {
-  const RingProblem::Pose pose = s.prob.pose(s.x);
+// The projected model wire at parameters x (curve_of: at a setup's current pose), every sample of the device's wire.
+std::vector<Vec2> curve_at(const RingProblem& prob, const Params& x, const ExpectedStent& st) {
+  const RingProblem::Pose pose = prob.pose(x);
   const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
   std::vector<Vec2> out;
   out.reserve(st.wire_mm.size());
-  for (const Vec3& w : st.wire_mm) out.push_back(s.prob.sample(pose, w, c, sn));
+  for (const Vec3& w : st.wire_mm) out.push_back(prob.sample(pose, w, c, sn));
   return out;
 }
+std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) { return curve_at(s.prob, s.x, st); }
 
 // The wire pixels (u + width·v, sorted) within `reach_px` of the polyline `curve` (closed).
 std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve, double reach_px) {
@@ -459,13 +460,6 @@ struct NearSets {
   }
 };
 
-// The curve of a setup at parameters x.
-std::vector<Vec2> curve_at(const RingSetup& s, const ExpectedStent& st, const Params& x) {
-  RingSetup t = s;
-  t.x = x;
-  return curve_of(t, st);
-}
-
 // Fraction of the free wire (not `taken`) inside the curve's hull (dilated by `reach_px`)
 // that lies farther than `reach_px` from the curve: the wire a candidate leaves unexplained
 // where it claims to be the ring.
@@ -502,17 +496,6 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
       (d.at<float>(y, x) <= reach_px ? explained : left) += 1;
     }
   return explained + left > 0 ? static_cast<double>(left) / (explained + left) : 0.0;
-}
-
-// Image point and index of centerline line `path` at 3D arc length s (clamped).
-Vec2 path_px_at(const ProjectedPath& path, double s) {
-  const auto it = std::lower_bound(path.arc_mm.begin(), path.arc_mm.end(), s);
-  if (it == path.arc_mm.begin()) return path.points_px.front();
-  if (it == path.arc_mm.end()) return path.points_px.back();
-  const std::size_t k = static_cast<std::size_t>(it - path.arc_mm.begin());
-  const double span = path.arc_mm[k] - path.arc_mm[k - 1];
-  const double f = span > 0.0 ? (s - path.arc_mm[k - 1]) / span : 0.0;
-  return path.points_px[k - 1] + f * (path.points_px[k] - path.points_px[k - 1]);
 }
 
 // Where a chain of stents (one branch, proximal -> distal) lies along centerline line
@@ -558,7 +541,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
       prof.cost.assign(n_s, 0.0f);
       prof.lateral_px.assign(n_s, Vec2::Zero());
       for_each_index(n_s, [&](std::size_t j, std::size_t) {
-        const Vec2 at = path_px_at(path, s_front + j * kStepMm);
+        const Vec2 at = path_point_at(path, s_front + j * kStepMm);
         RingSetup setup;
         if (!set_up(ctx, static_cast<std::size_t>(chain[k]), path_index, at, 0.45, setup).empty()) {
           prof.cost[j] = static_cast<float>(setup.prob.tau_px * setup.prob.tau_px);
@@ -633,7 +616,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
     const double s = places[best] + offset(chain[k]);
     const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
     const Vec2 lateral = profiles[profile_of[k]].lateral_px[static_cast<std::size_t>(std::lround(x))];
-    starts.push_back(path_px_at(path, s) + lateral);
+    starts.push_back(path_point_at(path, s) + lateral);
   }
   return starts;
 }
@@ -770,7 +753,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     const WireDistance rest(map, &taken, &setups[i].window);
     double best = std::numeric_limits<double>::infinity();
     for (const auto& cand : s.candidates) {
-      const std::vector<Vec2> c = curve_at(s, ctx.stents[i], cand.first);
+      const std::vector<Vec2> c = curve_at(s.prob, cand.first, ctx.stents[i]);
       const double score = s.prob.cost(cand.first, rest) +
                            s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
       if (score < best) {

@@ -457,13 +457,6 @@ double lumen_radius_at(const ProjectedPath& path, double s_mm, double fallback) 
   return path.radius_mm[i] + t * (path.radius_mm[i + 1] - path.radius_mm[i]);
 }
 
-std::string fmt(double x, int digits = 1) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << x;
-  return os.str();
-}
 
 // Wire density between rings i and i+1 of a single-branch chain, measured along a boundary
 // fitted in the image rather than straight across the line: a ring tilted on its own has
@@ -1036,8 +1029,8 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       }
       if (c.stent_ambiguous[i])
         r.reason = cat("the device's position along centerline line ", c.path,
-                       " is ambiguous (template fit score ", fmt(c.score, 0), ", runner-up ",
-                       fmt(c.second_score, 0), " half a stent or more away)");
+                       " is ambiguous (template fit score ", fixed(c.score, 0), ", runner-up ",
+                       fixed(c.second_score, 0), " half a stent or more away)");
     }
     for (const auto& [a, b] : merged) {
       const auto ia = std::find(c.stents.begin(), c.stents.end(), a);
@@ -1049,7 +1042,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         auto& r = regions[static_cast<std::size_t>(self)];
         if (r.reason.empty())
           r.reason = cat("its wires merge with those of stent ", other,
-                         " in projection (wire density at the split ", fmt(100.0 * density, 0),
+                         " in projection (wire density at the split ", fixed(100.0 * density, 0),
                          " % of the stents' own); cannot be separated");
       }
     }
@@ -1062,7 +1055,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         auto& r = regions[static_cast<std::size_t>(self)];
         if (r.reason.empty() && !regions[static_cast<std::size_t>(other)].reason.empty())
           r.reason = cat("no gap between it and stent ", other, " (wire density at the split ",
-                         fmt(100.0 * c.boundary_density[i], 0), " % of the stents' own), which cannot be separated");
+                         fixed(100.0 * c.boundary_density[i], 0), " % of the stents' own), which cannot be separated");
       }
     }
   }
@@ -1086,14 +1079,14 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     // Half the wire may hide behind its own front half in projection.
     const double expected = 0.5 * wire_mm * r.px_per_mm * std::max(1.0, ctx.wire_diameter_mm * r.px_per_mm);
     if (r.s_high_mm < lo_vis || r.s_low_mm > hi_vis) {
-      r.reason = cat("outside the field of view (expected at arc length ", fmt(r.s_center_mm),
-                     " mm of centerline line ", r.path, ", visible part ", fmt(lo_vis), "..", fmt(hi_vis), " mm)");
+      r.reason = cat("outside the field of view (expected at arc length ", fixed(r.s_center_mm),
+                     " mm of centerline line ", r.path, ", visible part ", fixed(lo_vis), "..", fixed(hi_vis), " mm)");
     } else if (by_continuity[i] > params.max_continuity_fraction * static_cast<double>(r.pixels.size())) {
-      r.reason = cat("it overlaps a neighbour in projection: ", fmt(100.0 * by_continuity[i] / r.pixels.size(), 0),
+      r.reason = cat("it overlaps a neighbour in projection: ", fixed(100.0 * by_continuity[i] / r.pixels.size(), 0),
                      " % of its wire pixels, in wires that touch the neighbour's, could belong to either");
     } else if (static_cast<double>(r.pixels.size()) < params.min_wire_fraction * expected) {
       r.reason = cat("too little wire found where expected (", r.pixels.size(), " px, expected about ",
-                     fmt(expected, 0), " px at arc length ", fmt(r.s_center_mm), " mm of centerline line ",
+                     fixed(expected, 0), " px at arc length ", fixed(r.s_center_mm), " mm of centerline line ",
                      r.path, ")");
     }
   }
@@ -1134,7 +1127,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
               static_cast<double>(na) / static_cast<double>(std::max<std::size_t>(1, regions[static_cast<std::size_t>(a)].pixels.size()));
           if (frac > 0.05 && shares[static_cast<std::size_t>(a)].empty())
             shares[static_cast<std::size_t>(a)] =
-                cat(fmt(100.0 * frac, 0), " % of its wire pixels are in wires joined to those of stent ", b,
+                cat(fixed(100.0 * frac, 0), " % of its wire pixels are in wires joined to those of stent ", b,
                     ", which cannot be separated; the boundary between them is unknown");
         }
       }
