@@ -162,11 +162,11 @@ std::string ring_status(const RingFit& f, const DetectionParams& params) {
 // Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
 // fit's pose as prior; a ring whose model does not sit on the wire gets the reason instead.
 void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
-                          std::vector<StentRegion>& regions) {
+                          const std::vector<Vec2>& marker_blobs, std::vector<StentRegion>& regions) {
   const double ppm = typical_px_per_mm(ctx);
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
-  const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px);
+  const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm);
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
@@ -202,7 +202,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     if (f.fitted)
       log::debug("ring fit: stent ", i, ": cost ", fixed(f.cost, 2), " px², ", fixed(100.0 * f.on_own_wire, 0),
                  " % on its own wire, ", fixed(100.0 * f.in_view, 0), " % in view, R ", fixed(f.radius_mm, 2), " mm, h ",
-                 fixed(f.height_mm, 2), " mm, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
+                 fixed(f.height_mm, 2), " mm, centre (", fixed(f.center_px.x(), 1), " ",
+                 fixed(f.center_px.y(), 1), ") px, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
                  f.reason.empty() ? "" : ": ", f.reason);
     if (!f.fitted) continue;
     // Leg stents keep the separation's answer: in the trunk the legs' small rings cross each
@@ -254,9 +255,6 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<StentRegion> regions = separate_stents(map, ctx, params);
   const auto t1b = std::chrono::steady_clock::now();
-  if (params.ring_fit) refine_with_ring_fit(map, ctx, params, regions);
-  const auto t2 = std::chrono::steady_clock::now();
-
   // Markers first: a gold marker is darker and wider than the wire, and its blob in the
   // wire map would widen the hull and the apparent diameters where it sits on the rim.
   // With expected positions, twice the expected count of blobs may pass: the assignment
@@ -270,6 +268,13 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   }
   const std::vector<Vec2> markers =
       detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected);
+  if (params.ring_fit) {
+    // The strongest blobs, as many as the device has markers, anchor the rings' chains.
+    const std::vector<Vec2> strongest(markers.begin(), markers.begin() + std::min<std::ptrdiff_t>(expected, static_cast<std::ptrdiff_t>(markers.size())));
+    refine_with_ring_fit(map, ctx, params, strongest, regions);
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+
   const double marker_clear_px = 0.5 * ctx.marker_diameter_mm * ppm + ctx.wire_diameter_mm * ppm + 1.0;
   // Only the `expected` strongest blobs clear wire pixels: the extra ones let through for
   // the assignment are mostly wire crossings, which are wire.

@@ -115,6 +115,12 @@ struct DetectionParams {
   /// wire within the 2–3 px wire band all along; on the phantoms the fits found 2–5 px off
   /// cost ≥ 0.24 px², the right ones ≤ 0.2) and this fraction on its own wire.
   double max_ring_cost_px2 = 0.2;
+  /// A branch whose wire fits as well a whole number of stents along its centerline is
+  /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
+  /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid
+  /// and the ring's pose is the start's (centerline axis, lumen radius), ≲ 1 mm off along
+  /// the axis; far below the ≥ 7 mm a whole spacing moves them.
+  double marker_anchor_mm = 2.5;
   double min_ring_on_wire_for_center = 0.9;
 };
 

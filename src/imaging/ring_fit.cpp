@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <thread>
 
@@ -17,6 +18,10 @@ namespace evar::imaging {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// A chain whose place a whole number of stents away scores within this (px², summed over
+// its stents) is ambiguous: the measured margins of right places are ≥ 1.4 px² on the
+// phantoms' legible views, 0.1–0.2 px² where low dose leaves struts out of the wire map.
+constexpr double kAmbiguousPx2 = 0.5;
 // du, dv (px), tilt a, tilt b (tan), twist (rad), log radius scale, log height scale, taper
 // (radial scale change from the ring's middle to its distal apices), ellipse (two components)
 constexpr int kParams = 10;
@@ -506,9 +511,18 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
 // Stents of one shape share one cost profile. Returns one start per chain stent (empty
 // when the line is unusable), and the score margin to the best place at least half a
 // spacing away in `ambiguity` (px² summed over the chain).
+// `alternatives` (optional) receives, per whole number of spacings away (±1, ±2, ...), the
+// best place there and its score margin to the best (px²); with `forced_place` finite the
+// starts are those of the chain's first stent at that arc length instead of the best's.
+struct ChainPlace {
+  double place_mm = 0.0;   // arc length of the chain's first stent on the line
+  double margin = 0.0;     // its score minus the best's, px²
+  std::vector<Vec2> starts;  // one per chain stent, as scan_chain returns them
+};
 std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
                              const WireDistance& dist, double lateral_mm, bool distal_end_free, double* ambiguity,
-                             double* best_score = nullptr) {
+                             double* best_score = nullptr, std::vector<ChainPlace>* alternatives = nullptr,
+                             double forced_place = std::numeric_limits<double>::quiet_NaN()) {
   *ambiguity = 0.0;
   if (chain.empty() || !has_model(ctx, static_cast<std::size_t>(chain[0]), path_index)) return {};
   const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
@@ -611,20 +625,79 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
   }
   *ambiguity = runner_up - scores[best];
   if (best_score) *best_score = scores[best];
-  std::vector<Vec2> starts;
-  for (std::size_t k = 0; k < chain.size(); ++k) {
-    const double s = places[best] + offset(chain[k]);
-    const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
-    const Vec2 lateral = profiles[profile_of[k]].lateral_px[static_cast<std::size_t>(std::lround(x))];
-    starts.push_back(path_point_at(path, s) + lateral);
+  if (alternatives) {
+    alternatives->clear();
+    std::map<long, ChainPlace> by_shift;
+    for (std::size_t q = 0; q < places.size(); ++q) {
+      const double shifts = (places[q] - places[best]) / spacing;
+      const long m = std::lround(shifts);
+      if (m == 0 || std::abs(shifts - static_cast<double>(m)) > 0.25) continue;
+      const auto it = by_shift.find(m);
+      if (it == by_shift.end() || scores[q] - scores[best] < it->second.margin) by_shift[m] = {places[q], scores[q] - scores[best]};
+    }
+    for (const auto& [m, alt] : by_shift) alternatives->push_back(alt);
   }
-  return starts;
+  auto starts_at = [&](double place) {
+    std::vector<Vec2> starts;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      const double s = place + offset(chain[k]);
+      const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
+      const Vec2 lateral = profiles[profile_of[k]].lateral_px[static_cast<std::size_t>(std::lround(x))];
+      starts.push_back(path_point_at(path, s) + lateral);
+    }
+    return starts;
+  };
+  if (alternatives) {
+    alternatives->insert(alternatives->begin(), ChainPlace{places[best], 0.0, {}});  // first: the best
+    for (ChainPlace& alt : *alternatives) alt.starts = starts_at(alt.place_mm);
+  }
+  return starts_at(places[best]);
+}
+
+// How many of the chain's expected markers (ExpectedStent::marker_positions_mm) have a
+// detected blob within `match_mm` of where they appear with the chain's stents at `starts`
+// (on centerline line `path_index`; best over the twist about the line and the clock sense,
+// per stent); `expected` receives how many markers the chain has. The radio-opaque markers
+// are the device's landmarks: a chain one whole spacing off puts them where there is none.
+int marker_support(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
+                   const std::vector<Vec2>& starts, const std::vector<Vec2>& blobs, double match_mm, int* expected) {
+  *expected = 0;
+  int support = 0;
+  for (std::size_t k = 0; k < chain.size() && k < starts.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(chain[k]);
+    const std::vector<Vec3>& local = ctx.stents[i].marker_positions_mm;
+    if (local.empty()) continue;
+    *expected += static_cast<int>(local.size());
+    RingSetup setup;
+    if (!set_up(ctx, i, path_index, starts[k], 0.45, setup).empty()) continue;
+    const double match_px = match_mm * setup.ppm;
+    int best = 0;
+    constexpr int kTwists = 72;
+    for (int t = 0; t < kTwists; ++t)
+      for (const double sense : {1.0, -1.0}) {
+        const Params x{0.0, 0.0, 0.0, 0.0, 2.0 * kPi * t / kTwists, setup.r_scale, 0.0, 0.0, 0.0, 0.0};
+        const RingProblem::Pose pose = setup.prob.pose(x);
+        const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
+        int found = 0;
+        for (const Vec3& m : local) {
+          const Vec2 q = setup.prob.sample(pose, Vec3(m.x(), sense * m.y(), m.z()), c, sn);
+          for (const Vec2& b : blobs)
+            if ((b - q).norm() <= match_px) {
+              ++found;
+              break;
+            }
+        }
+        best = std::max(best, found);
+      }
+    support += best;
+  }
+  return support;
 }
 
 }  // namespace
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
-                               double near_px) {
+                               double near_px, const std::vector<Vec2>& marker_blobs, double marker_match_mm) {
   const std::size_t n = ctx.stents.size();
   require(start.size() == n, "fit_rings: expected one separation start per stent (", n, "), found ", start.size());
   std::vector<RingFit> fits(n);
@@ -685,9 +758,37 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       const WireDistance rest(map, &taken);
       double ambiguity = 0.0;
       const double lateral_mm = b == 0 ? 0.0 : 0.6 * main_radius_mm;
-      const std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity);
+      std::vector<ChainPlace> places;
+      std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity, nullptr, &places);
       log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
                  " px²");
+      // Where the wire alone does not tell the chain's place from one a whole number of
+      // stents away, its markers may: the place whose predicted markers have blobs, clearly
+      // more of them than at any other place the wire allows.
+      bool anchored = false;
+      if (ambiguity < kAmbiguousPx2 && !marker_blobs.empty()) {
+        int expected = 0, best = -1, second = -1;
+        std::size_t chosen = 0;
+        for (std::size_t q = 0; q < places.size(); ++q) {
+          if (places[q].margin >= kAmbiguousPx2) continue;
+          const int support = marker_support(ctx, chain, path_index, places[q].starts, marker_blobs, marker_match_mm, &expected);
+          log::debug("ring fit: branch ", ctx.branches[b].id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
+                     fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected,
+                     " markers on blobs");
+          if (support > best) {
+            second = best;
+            best = support;
+            chosen = q;
+          } else {
+            second = std::max(second, support);
+          }
+        }
+        if (expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2) {
+          anchored = true;
+          starts = places[chosen].starts;
+          log::debug("ring fit: branch ", ctx.branches[b].id, " placed by its markers (", best, " of ", expected, ")");
+        }
+      }
       for_each_index(chain.size(), [&](std::size_t k, std::size_t) {
         const std::size_t i = static_cast<std::size_t>(chain[k]);
         if (starts.empty()) {
@@ -698,7 +799,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         fits[i].fitted = fits[i].reason.empty();
         if (!fits[i].fitted) return;
         search(setups[i], rest, nullptr);
-        if (ambiguity < 0.5)
+        if (ambiguity < kAmbiguousPx2 && !anchored)
           fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
                                "a whole number of stents away: ", ambiguity, " px² apart)");
       });

@@ -43,9 +43,14 @@ struct RingFit {
 };
 
 /// Fits every stent that has a wire model and a start. `near_px` is the distance within
-/// which a model sample counts as on the wire (for RingFit::on_wire).
+/// which a model sample counts as on the wire (for RingFit::on_wire). `marker_blobs`
+/// (detect_markers' candidates; may be empty) settle a branch's place along its centerline
+/// line where its wire fits as well a whole number of stents away: the place where blobs lie
+/// within `marker_match_mm` of its predicted markers (at least half of them and 2 more than
+/// at any other such place) is taken; else the branch's rings say it is ambiguous.
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
-                               const std::vector<StentRegion>& start, double near_px);
+                               const std::vector<StentRegion>& start, double near_px,
+                               const std::vector<Vec2>& marker_blobs = {}, double marker_match_mm = 2.5);
 
 // assign_to_rings (ring_assign.hpp) gives each fitted ring its wire pixels.
 

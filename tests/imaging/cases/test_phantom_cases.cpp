@@ -15,12 +15,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
 
 #include "carm/carm_geometry.hpp"
 #include "core/error.hpp"
+#include "core/log.hpp"
 #include "imaging/cases/projected_truth.hpp"
 #include "imaging/cases/truth_markers.hpp"
 #include "device/device.hpp"
@@ -44,7 +46,8 @@ struct DetectedCase {
   imaging::DetectionParams params;
   std::vector<imaging::StentObservation> obs;
 
-  explicit DetectedCase(const test::PhantomCaseId& id)
+  /// `edit` (optional) changes the context before detection (what the detector is told).
+  explicit DetectedCase(const test::PhantomCaseId& id, const std::function<void(imaging::DetectionContext&)>& edit = {})
       : spec(io::load_case(id.case_json())),
         device(device::build_device(io::read_device(spec.device_file))),
         camera(carm::from_view(spec.views.at(0), id.case_json() + ": views[0]")),
@@ -54,7 +57,10 @@ struct DetectedCase {
     // The phantom writes its pixel pitch; without it the detector cannot size the wire.
     image.spacing_mm = Vec2::Constant(view.pixel_pitch_mm.value());
     const Centerline centerline = io::read_centerline(*spec.centerline_file);
-    const auto ctx = imaging::build_detection_context(device, centerline, camera, image.width, image.height);
+    auto ctx = imaging::build_detection_context(device, centerline, camera, image.width, image.height);
+    if (edit) edit(ctx);
+    // EVAR_CASE_DEBUG: the detector's own details (ring fits, timings) with the figures.
+    if (std::getenv("EVAR_CASE_DEBUG")) log::set_level(log::Level::Debug);
     obs = imaging::detect_stents(image, ctx, params);
   }
 };
@@ -131,6 +137,9 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
     const auto& o = dc.obs[i];
     if (o.stent_index != static_cast<int>(i)) f.wrong_index.push_back(stent_name(i));
     if (!o.observed) {
+      if (std::getenv("EVAR_CASE_DEBUG"))
+        std::printf("  stent %zu: not observed, truth (%.1f %.1f): %s\n", i, truth2d[i].barycenter_px.x(),
+                    truth2d[i].barycenter_px.y(), o.reason.c_str());
       if (o.reason.empty()) f.unreasoned.push_back(stent_name(i));
       ++f.reasons[reason_kind(o.reason)];
       continue;
@@ -274,6 +283,34 @@ TEST_P(PhantomCaseDetection, DISABLED_EveryStentIsObserved) {
   std::printf("%s\n", f.row.c_str());
   const int allowed = id.preset == "low-dose" ? 4 : 0;
   EXPECT_LE(f.stents - f.observed, allowed);
+}
+
+// Low dose, seed 2: the main body's wire fits as well one stent proximal of its place (the
+// chain scan's best is there, 0.12 px² ahead). Its proximal ring's 4 radio-opaque markers
+// settle it: the main body is observed where it is (the safety test above checks the place
+// of every observed stent). Told nothing of the markers, the detector must say the place is
+// ambiguous rather than take the wire's best.
+TEST(PhantomCaseMarkers, TheMarkersPlaceTheMainBodyWhereItsWireIsAmbiguous) {
+  const test::PhantomCaseId id{"low-dose", 2};
+  const DetectedCase with(id);
+  const DetectedCase without(id, [](imaging::DetectionContext& ctx) {
+    for (auto& st : ctx.stents) {
+      st.markers = 0;
+      st.marker_positions_mm.clear();
+    }
+  });
+  int main_stents = 0, observed = 0;
+  for (std::size_t i = 0; i < with.device.stents.size(); ++i) {
+    if (with.device.stents[i].branch != "main") continue;
+    ++main_stents;
+    observed += with.obs[i].observed;
+    EXPECT_EQ(with.obs[i].reason.find("ambiguous"), std::string::npos) << "stent " << i << ": " << with.obs[i].reason;
+    EXPECT_FALSE(without.obs[i].observed) << "stent " << i;
+    EXPECT_NE(without.obs[i].reason.find("ambiguous"), std::string::npos) << "stent " << i << ": " << without.obs[i].reason;
+  }
+  EXPECT_EQ(main_stents, 7);
+  // 6 of 7 measured; 4 leaves room for a ring the noise pushes just under the trust test.
+  EXPECT_GE(observed, 4);
 }
 
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
