@@ -14,6 +14,9 @@ struct LumenMeshParams {
 /// Contours `tree` into a closed surface in the world frame (LPS, mm), triangles counter-
 /// clockwise seen from outside, one connected component. Inlet and outlets are capped by
 /// planes. Vertices lie within about one grid spacing of the analytic wall (tree.sdf = 0).
+/// Throws evar::Error naming the tube and point (`tubes[i].points_mm[j]`) for a tree that
+/// cannot be sampled: no tubes, < 2 points, a radius count ≠ point count, non-finite
+/// points, radii ≤ 0, a capped end without direction, or a grid above 2^31 voxels.
 TriangleMesh lumen_surface(const VesselTree& tree, const LumenMeshParams& params = {});
 
 }  // namespace evar::phantom

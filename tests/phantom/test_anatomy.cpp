@@ -4,7 +4,6 @@
 
 #include "core/error.hpp"
 #include "phantom/anatomy.hpp"
-#include "phantom/lumen_surface.hpp"
 
 using namespace evar;
 using namespace evar::phantom;
@@ -72,38 +71,6 @@ TEST(Anatomy, OstiaLieOnTheAorticWall) {
   EXPECT_LT(at["right_renal"].x(), -5.0);
   EXPECT_GT(at["left_renal"].x(), 5.0);
   EXPECT_LT(at["sma"].y(), -5.0);
-}
-
-TEST(LumenSurface, WatertightOrientedAndOnTheWall) {
-  const VesselTree tree = build_vessel_tree(random_anatomy(11));
-  LumenMeshParams mp;
-  const TriangleMesh mesh = lumen_surface(tree, mp);
-  EXPECT_NO_THROW(mesh.validate("lumen"));
-  EXPECT_GE(mesh.num_triangles(), 20000);
-  EXPECT_LE(mesh.num_triangles(), 60000);
-  // Closed and consistently oriented: every directed edge once, its reverse once.
-  std::map<std::pair<int, int>, int> directed;
-  for (Eigen::Index f = 0; f < mesh.num_triangles(); ++f)
-    for (int e = 0; e < 3; ++e) ++directed[{mesh.triangles(f, e), mesh.triangles(f, (e + 1) % 3)}];
-  std::size_t bad = 0;
-  for (const auto& [edge, count] : directed)
-    if (count != 1 || directed.count({edge.second, edge.first}) != 1) ++bad;
-  EXPECT_EQ(bad, 0u);
-  // Outward orientation: positive enclosed volume.
-  double volume6 = 0.0;
-  for (Eigen::Index f = 0; f < mesh.num_triangles(); ++f) {
-    const Vec3 a = mesh.vertices.row(mesh.triangles(f, 0)), b = mesh.vertices.row(mesh.triangles(f, 1)),
-               c = mesh.vertices.row(mesh.triangles(f, 2));
-    volume6 += a.dot(b.cross(c));
-  }
-  EXPECT_GT(volume6, 0.0);
-  // Vertices near the analytic wall: linear interpolation of a distance-like field along a
-  // voxel edge of length h errs by at most h/2; quadric decimation keeps vertices on the
-  // quadrics of their faces, adding little on a smooth wall. Sample every 7th vertex.
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < mesh.num_vertices(); i += 7)
-    worst = std::max(worst, std::abs(tree.sdf(mesh.vertices.row(i).transpose())));
-  EXPECT_LT(worst, 0.5 * mp.grid_spacing_mm);
 }
 
 }  // namespace

@@ -6,9 +6,11 @@
 
 #include "core/error.hpp"
 #include "phantom/config.hpp"
+#include "../io/scratch_dir.hpp"  // evar::test::error_of
 
 using namespace evar;
 using namespace evar::phantom;
+using evar::test::error_of;
 
 namespace {
 
@@ -18,15 +20,6 @@ std::string temp_json(const std::string& name, const std::string& text) {
   const auto p = std::filesystem::temp_directory_path() / ("evar_phantom_" + name + ".json");
   std::ofstream(p) << text;
   return p.string();
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(PhantomConfig, EveryPresetLoadsAndValidates) {
