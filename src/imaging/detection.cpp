@@ -187,15 +187,40 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<Eigen::AlignedBox2d> box(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
     for (const Vec2& q : fits[i].curve_px) box[i].extend(q);
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    if (!fits[i].fitted || grow[i] == 0.0) continue;
+  // The legs' gates begin inside the main body's distal ring, whatever their fits say.
+  std::vector<char> under_other_branch(fits.size(), 0);
+  if (ctx.branches.size() > 1 && !ctx.branches[0].stents.empty())
+    under_other_branch[static_cast<std::size_t>(ctx.branches[0].stents.back())] = 1;
+  for (std::size_t i = 0; i < fits.size(); ++i)
     for (std::size_t j = 0; j < fits.size(); ++j)
-      if (j != i && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && box[i].intersects(box[j]))
-        grow[i] = 0.0;
-  }
+      if (j != i && fits[i].fitted && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && box[i].intersects(box[j]))
+        under_other_branch[i] = 1;
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (under_other_branch[i]) grow[i] = 0.0;
   std::vector<std::vector<int>> ambiguous;
-  const std::vector<std::vector<int>> owned =
-      assign_to_rings(map, fits, params.ring_reach_px + 0.5 * wire_px, params.ring_margin_px, grow, &ambiguous);
+  const double reach_px = params.ring_reach_px + 0.5 * wire_px;
+  std::vector<std::vector<int>> owned = assign_to_rings(map, fits, reach_px, params.ring_margin_px, grow, &ambiguous);
+  // A main-body ring with another branch's rings over it (the legs' gates in its distal
+  // rings) keeps only the wire pixels its model passes close to: the legs' fits there are
+  // not trusted, and their proximal apices cross the main ring within the usual reach
+  // (measured: 5.1 % of a distal main ring's pixels on the legs' wire). Close = within
+  // 1 px + half a wire + twice the fit's rms distance of its model's wire.
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    if (!fits[i].fitted || ctx.stents[i].branch != 0 || !under_other_branch[i]) continue;
+    const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
+    const std::vector<Vec2>& curve = fits[i].curve_px;
+    std::erase_if(owned[i], [&](int g) {
+      const Vec2 p(g % map.width, g / map.width);
+      for (std::size_t k = 0; k < curve.size(); ++k) {
+        const Vec2& a = curve[k];
+        const Vec2 ab = curve[(k + 1) % curve.size()] - a;
+        const double l2 = ab.squaredNorm();
+        const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+        if ((a + t * ab - p).squaredNorm() <= close_px * close_px) return false;
+      }
+      return true;
+    });
+  }
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];

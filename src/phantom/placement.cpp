@@ -215,9 +215,12 @@ DevicePlacement place_device(const device::Device& device, const VesselTree& tre
     for (double s = 25.0; s <= il_arc.back(); s += kStep) pts.push_back(point_at(iliac.points_mm, il_arc, s));
     resample(pts, none, kStep);
     smooth(pts, none, 10.0, 0.0);
-    // Clearance for the crimped leg (launcher radius + wire radius + 0.1 mm), so its
-    // stents can be released from this path (fem::deploy starts from a crimp inside).
-    keep_inside(pts, tree, 0.5 * (device.spec.launcher_diameter_mm + device.spec.wire.diameter_mm) + 0.1);
+    // Clearance for the crimped leg (launcher radius + wire radius + the 0.1 mm release
+    // margin below), so its stents can be released from this path (fem::deploy starts from
+    // a crimp inside) — + 0.05 mm: keep_inside holds the clearance at the path's points, and
+    // the cylinder between them comes closer on a bend (seed 5's bifurcated presets missed
+    // the margin by 0.0007 mm over every slide).
+    keep_inside(pts, tree, 0.5 * (device.spec.launcher_diameter_mm + device.spec.wire.diameter_mm) + 0.1 + 0.05);
     GraftPath leg;
     leg.points_mm = pts;
     leg.device_z0_mm = z_b - 10.0;

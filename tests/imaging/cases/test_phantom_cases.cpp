@@ -12,6 +12,8 @@
 // printed as one table row (run test_imaging_cases directly to collect them).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -117,6 +119,8 @@ std::string reason_kind(const std::string& reason) {
   return reason.substr(0, 40);
 }
 
+constexpr double kMarkerDiameterMm = 1.0;
+
 std::string stent_name(std::size_t i) { return "stent " + std::to_string(i); }
 
 // Runs the detector on the case and measures it against truth.json.
@@ -172,10 +176,16 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
     // than 1 px (closer than that the two wires cross or touch and the pixel is both's).
     // Noise pixels on no wire are not another stent's.
     int wrong = 0;
+    Eigen::AlignedBox2d wrong_box;
     for (const Vec2& q : o.wire_pixels_px) {
       const auto [d_own, d_other] = wires.distances(q, static_cast<int>(i));
-      wrong += d_other <= 1.5 && d_other + 1.0 < d_own;
+      const bool w = d_other <= 1.5 && d_other + 1.0 < d_own;
+      wrong += w;
+      if (w) wrong_box.extend(q);
     }
+    if (std::getenv("EVAR_CASE_DEBUG") && wrong > 0)
+      std::printf("  stent %zu: %d misassigned px in u %.0f..%.0f, v %.0f..%.0f\n", i, wrong, wrong_box.min().x(), wrong_box.max().x(),
+                  wrong_box.min().y(), wrong_box.max().y());
     const double frac = o.wire_pixels_px.empty() ? 0.0 : static_cast<double>(wrong) / o.wire_pixels_px.size();
     f.worst_misassigned = std::max(f.worst_misassigned, frac);
     // 5 % allows the pixels where the wires of neighbours cross (a few px per crossing, a
@@ -188,6 +198,7 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
   std::vector<Vec2> detected;
   for (const auto& o : dc.obs) detected.insert(detected.end(), o.markers_px.begin(), o.markers_px.end());
   std::vector<Vec2> truth_markers;
+  std::vector<double> truth_marker_radius_px;
   for (std::size_t i = 0; i < dc.device.stents.size(); ++i) {
     const auto mt = test::stent_marker_truth(dc.device.stents[i], dc.truth.stents[i]);
     if (!mt) {
@@ -203,8 +214,11 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
       if (!(best < 1e-6)) f.marker_check.push_back(stent_name(i) + cat(": fenestration centre off by ", best, " mm"));
     }
     for (const Vec3& m : mt->markers_mm) {
-      const Vec2 p = dc.camera.project(m).pixel;
+      const carm::ImagePoint ip = dc.camera.project(m);
+      const Vec2 p = ip.pixel;
       truth_markers.push_back(p);
+      // The phantom renders markers as 0.5 mm-radius gold balls (phantom/generate.cpp).
+      truth_marker_radius_px.push_back(0.5 * kMarkerDiameterMm * dc.camera.focal_length_px().x() / ip.depth_mm);
       double best = std::numeric_limits<double>::infinity();
       for (const Vec2& q : detected) best = std::min(best, (q - p).norm());
       ++f.markers;
@@ -215,10 +229,21 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
       }
     }
   }
+  // A false marker lies on no marker: farther than a marker's own radius (and 1 px) from
+  // every truth marker. One within its radius but beyond 1 px is that marker measured
+  // imprecisely (low dose: 1.1–1.6 px), which the accuracy figure (within 1 px) counts.
   for (const Vec2& q : detected) {
+    bool on_a_marker = false;
     double best = std::numeric_limits<double>::infinity();
-    for (const Vec2& p : truth_markers) best = std::min(best, (q - p).norm());
-    f.markers_false += best > 1.0;
+    for (std::size_t k = 0; k < truth_markers.size(); ++k) {
+      const double d = (q - truth_markers[k]).norm();
+      best = std::min(best, d);
+      on_a_marker = on_a_marker || d <= std::max(1.0, truth_marker_radius_px[k]);
+    }
+    f.markers_false += !on_a_marker;
+    if (std::getenv("EVAR_CASE_DEBUG") && best > 1.0)
+      std::printf("  marker at (%.1f %.1f): %.2f px from the nearest truth marker%s\n", q.x(), q.y(), best,
+                  on_a_marker ? "" : " (false: on no marker)");
   }
 
   std::string reasons;
