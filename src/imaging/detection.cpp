@@ -156,6 +156,12 @@ std::string ring_status(const RingFit& f, const DetectionParams& params) {
     return cat("its ring model does not fit the wire: ", fixed(100.0 * f.on_own_wire, 0),
                " % of the fitted model's wire lies on wire no other ring explains, expected >= ",
                fixed(100.0 * params.min_ring_on_wire, 0), " %");
+  // Beside its centerline (across a sac) only a close fit is trusted: there the wire of
+  // other rings (the legs', a neighbour's) is within reach of a ring placed by a lateral start.
+  if (f.off_line_px > f.reach_from_line_px &&
+      !(f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center))
+    return cat("beside its centerline (", fixed(f.off_line_px, 0), " px off it) its ring model does not fit closely: ",
+               fixed(f.cost, 2), " px², expected <= ", fixed(params.max_ring_cost_px2, 2), " px²");
   return "";
 }
 

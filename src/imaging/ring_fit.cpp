@@ -279,6 +279,7 @@ struct RingSetup {
   std::vector<std::pair<Params, double>> candidates;  // the last search's local optima and costs
   std::array<int, 4> window{};   // image box (u0, v0, u1, v1) the ring can reach
   double widest_lumen_mm = 0.0;  // widest lumen radius over the stent's height at its start (0 = unknown)
+  int path = -1;                 // the centerline line it was set up beside
   double cost = std::numeric_limits<double>::infinity();
 };
 
@@ -313,6 +314,7 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   while (b + 1 < path.points_mm.size() && path.arc_mm[b] - path.arc_mm[near] < 0.5 * st.height_mm) ++b;
   if (a == b) return "no ring model (centerline line too short)";
   RingProblem& prob = out.prob;
+  out.path = path_index;
   prob.P = &ctx.projection;
   std::vector<Vec3> samples;
   for (std::size_t k = 0; k < st.wire_mm.size(); k += 2) samples.push_back(st.wire_mm[k]);  // ~1 mm apart
@@ -566,8 +568,11 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
         for (std::size_t m = 0; m < st.wire_mm.size(); m += 5) coarse.push_back(st.wire_mm[m]);  // 2.5 mm apart
         light.set_local(std::move(coarse));
         const Vec2 n(-setup.axis_px.y(), setup.axis_px.x());
-        const int lateral_steps = lateral_mm > 0.0 ? 3 : 1;
-        const double lateral_step_px = lateral_mm > 0.0 ? lateral_mm * setup.ppm / lateral_steps : 0.0;
+        // lateral_mm < 0: as far as the lumen leaves room beside the ring (a main body
+        // across a sac runs beside the centerline, up to 30 px in the phantoms' views).
+        const double room_mm = lateral_mm >= 0.0 ? lateral_mm : std::max(0.0, setup.widest_lumen_mm - light.radius0_mm);
+        const int lateral_steps = room_mm > 0.0 ? 3 : 1;
+        const double lateral_step_px = room_mm > 0.0 ? room_mm * setup.ppm / lateral_steps : 0.0;
         double best = std::numeric_limits<double>::infinity();
         for (int t = 0; t < 8; ++t)
           for (int l = -lateral_steps + 1; l < lateral_steps; ++l)
@@ -757,7 +762,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       const int path_index = line_of[b] >= 0 ? line_of[b] : start[static_cast<std::size_t>(chain.front())].path;
       const WireDistance rest(map, &taken);
       double ambiguity = 0.0;
-      const double lateral_mm = b == 0 ? 0.0 : 0.6 * main_radius_mm;
+      const double lateral_mm = b == 0 ? -1.0 : 0.6 * main_radius_mm;
       std::vector<ChainPlace> places;
       std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity, nullptr, &places);
       log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
@@ -903,6 +908,19 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
     fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
     fit.lumen_radius_mm = s.widest_lumen_mm;
+    // How far beside its centerline line the ring was fitted (a start on the line reaches
+    // 0.45 × its height by the fit alone; the chain scan's lateral starts go farther).
+    fit.off_line_px = std::numeric_limits<double>::infinity();
+    fit.reach_from_line_px = 0.45 * ctx.stents[i].height_mm * fit.px_per_mm;
+    if (s.path >= 0) {
+      const std::vector<Vec2>& line = ctx.paths[static_cast<std::size_t>(s.path)].points_px;
+      for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+        const Vec2 ab = line[k + 1] - line[k];
+        const double l2 = ab.squaredNorm();
+        const double t = l2 > 0.0 ? std::clamp((fit.center_px - line[k]).dot(ab) / l2, 0.0, 1.0) : 0.0;
+        fit.off_line_px = std::min(fit.off_line_px, (line[k] + t * ab - fit.center_px).norm());
+      }
+    }
   });
   return fits;
 }

@@ -40,6 +40,8 @@ struct RingFit {
   double px_per_mm = 0.0;       ///< image scale at the ring's centre
   double sin_tilt = 0.0;        ///< sine of the axis' angle out of the plane normal to the ray
   double lumen_radius_mm = 0.0; ///< widest lumen radius over the stent's height where it was fitted (0 = unknown)
+  double off_line_px = 0.0;     ///< distance of center_px from its centerline line's projection
+  double reach_from_line_px = 0.0;  ///< how far the fit alone moves a ring started on the line (0.45 × its height)
 };
 
 /// Fits every stent that has a wire model and a start. `near_px` is the distance within

@@ -113,7 +113,7 @@ struct CaseFigures {
 std::string reason_kind(const std::string& reason) {
   static const char* const kinds[] = {"outside the field of view", "too little wire", "wires merge", "overlaps a neighbour",
                                       "another branch", "ambiguous", "under markers", "diameter", "along its axis",
-                                      "wires joined", "beside stent", "no gap", "ring model does not fit"};
+                                      "wires joined", "beside stent", "no gap", "ring model does not fit", "does not fit closely"};
   for (const char* k : kinds)
     if (reason.find(k) != std::string::npos) return k;
   return reason.substr(0, 40);
