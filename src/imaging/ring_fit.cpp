@@ -520,6 +520,7 @@ struct ChainPlace {
   double place_mm = 0.0;   // arc length of the chain's first stent on the line
   double margin = 0.0;     // its score minus the best's, px²
   std::vector<Vec2> starts;  // one per chain stent, as scan_chain returns them
+  std::vector<Vec2> starts_on_line;  // the same with no lateral offset (where those differ, both are fitted)
 };
 std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
                              const WireDistance& dist, double lateral_mm, bool distal_end_free, double* ambiguity,
@@ -539,7 +540,8 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
                                                                                       : st.position_mm - s0.position_mm;
   };
   // Cost profile of one stent shape along the line, and the best lateral offset (px) there.
-  struct Profile { std::vector<float> cost; std::vector<Vec2> lateral_px; };
+  // (on_line_px: the best shift with no lateral offset, the alternative start.)
+  struct Profile { std::vector<float> cost; std::vector<Vec2> lateral_px, on_line_px; };
   std::vector<Profile> profiles;
   std::vector<std::size_t> profile_of(chain.size());
   std::vector<std::size_t> shape_key;  // chain index of the stent whose shape each profile is
@@ -556,6 +558,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
       Profile prof;
       prof.cost.assign(n_s, 0.0f);
       prof.lateral_px.assign(n_s, Vec2::Zero());
+      prof.on_line_px.assign(n_s, Vec2::Zero());
       for_each_index(n_s, [&](std::size_t j, std::size_t) {
         const Vec2 at = path_point_at(path, s_front + j * kStepMm);
         RingSetup setup;
@@ -573,7 +576,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
         const double room_mm = lateral_mm >= 0.0 ? lateral_mm : std::max(0.0, setup.widest_lumen_mm - light.radius0_mm);
         const int lateral_steps = room_mm > 0.0 ? 3 : 1;
         const double lateral_step_px = room_mm > 0.0 ? room_mm * setup.ppm / lateral_steps : 0.0;
-        double best = std::numeric_limits<double>::infinity();
+        double best = std::numeric_limits<double>::infinity(), best_on_line = best;
         for (int t = 0; t < 8; ++t)
           for (int l = -lateral_steps + 1; l < lateral_steps; ++l)
             for (int across = -1; across <= 1; ++across) {
@@ -583,6 +586,10 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
               if (c < best) {
                 best = c;
                 prof.lateral_px[j] = shift;
+              }
+              if (l == 0 && c < best_on_line) {
+                best_on_line = c;
+                prof.on_line_px[j] = shift;
               }
             }
         prof.cost[j] = static_cast<float>(std::min(best, 9.0));  // a ring that cannot be there costs as one on no wire
@@ -642,21 +649,25 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
     }
     for (const auto& [m, alt] : by_shift) alternatives->push_back(alt);
   }
-  auto starts_at = [&](double place) {
+  auto starts_at = [&](double place, bool on_line) {
     std::vector<Vec2> starts;
     for (std::size_t k = 0; k < chain.size(); ++k) {
       const double s = place + offset(chain[k]);
       const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
-      const Vec2 lateral = profiles[profile_of[k]].lateral_px[static_cast<std::size_t>(std::lround(x))];
-      starts.push_back(path_point_at(path, s) + lateral);
+      const Profile& prof = profiles[profile_of[k]];
+      const std::size_t j = static_cast<std::size_t>(std::lround(x));
+      starts.push_back(path_point_at(path, s) + (on_line ? prof.on_line_px[j] : prof.lateral_px[j]));
     }
     return starts;
   };
   if (alternatives) {
-    alternatives->insert(alternatives->begin(), ChainPlace{places[best], 0.0, {}});  // first: the best
-    for (ChainPlace& alt : *alternatives) alt.starts = starts_at(alt.place_mm);
+    alternatives->insert(alternatives->begin(), ChainPlace{places[best], 0.0, {}, {}});  // first: the best
+    for (ChainPlace& alt : *alternatives) {
+      alt.starts = starts_at(alt.place_mm, false);
+      alt.starts_on_line = starts_at(alt.place_mm, true);
+    }
   }
-  return starts_at(places[best]);
+  return starts_at(places[best], false);
 }
 
 // How many of the chain's expected markers (ExpectedStent::marker_positions_mm) have a
@@ -771,6 +782,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       // stents away, its markers may: the place whose predicted markers have blobs, clearly
       // more of them than at any other place the wire allows.
       bool anchored = false;
+      std::vector<Vec2> starts_on_line = places.empty() ? std::vector<Vec2>{} : places.front().starts_on_line;
       if (ambiguity < kAmbiguousPx2 && !marker_blobs.empty()) {
         int expected = 0, best = -1, second = -1;
         std::size_t chosen = 0;
@@ -791,6 +803,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         if (expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2) {
           anchored = true;
           starts = places[chosen].starts;
+          starts_on_line = places[chosen].starts_on_line;
           log::debug("ring fit: branch ", ctx.branches[b].id, " placed by its markers (", best, " of ", expected, ")");
         }
       }
@@ -804,6 +817,15 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         fits[i].fitted = fits[i].reason.empty();
         if (!fits[i].fitted) return;
         search(setups[i], rest, nullptr);
+        // Started beside the line: also fitted from the line itself, the better fit kept (the
+        // scan's coarse lateral choice can take another ring's or the legs' wire).
+        if (k < starts_on_line.size() && (starts_on_line[k] - starts[k]).norm() > 2.0) {
+          RingSetup on_line;
+          if (set_up(ctx, i, path_index, starts_on_line[k], 0.45, on_line).empty()) {
+            search(on_line, rest, nullptr);
+            if (on_line.cost < setups[i].cost) setups[i] = std::move(on_line);
+          }
+        }
         if (ambiguity < kAmbiguousPx2 && !anchored)
           fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
                                "a whole number of stents away: ", ambiguity, " px² apart)");
