@@ -210,21 +210,12 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // rings) keeps only the wire pixels its model passes close to: the legs' fits there are
   // not trusted, and their proximal apices cross the main ring within the usual reach
   // (measured: 5.1 % of a distal main ring's pixels on the legs' wire). Close = within
-  // 1 px + half a wire + twice the fit's rms distance of its model's wire.
+  // 0.5 px + half a wire + twice the fit's rms distance of its model's wire.
   for (std::size_t i = 0; i < fits.size(); ++i) {
     if (!fits[i].fitted || ctx.stents[i].branch != 0 || !under_other_branch[i]) continue;
     const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
-    const std::vector<Vec2>& curve = fits[i].curve_px;
     std::erase_if(owned[i], [&](int g) {
-      const Vec2 p(g % map.width, g / map.width);
-      for (std::size_t k = 0; k < curve.size(); ++k) {
-        const Vec2& a = curve[k];
-        const Vec2 ab = curve[(k + 1) % curve.size()] - a;
-        const double l2 = ab.squaredNorm();
-        const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-        if ((a + t * ab - p).squaredNorm() <= close_px * close_px) return false;
-      }
-      return true;
+      return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
     });
   }
   for (std::size_t i = 0; i < regions.size(); ++i) {

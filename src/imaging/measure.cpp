@@ -75,6 +75,20 @@ std::vector<Vec2> convex_hull(const std::vector<Vec2>& points) {
   return out;
 }
 
+double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& points, bool closed) {
+  if (points.empty()) return std::numeric_limits<double>::infinity();
+  double best = (points.front() - p).squaredNorm();
+  const std::size_t n = points.size(), segments = closed ? n : n - 1;
+  for (std::size_t k = 0; k < segments; ++k) {
+    const Vec2& a = points[k];
+    const Vec2 ab = points[(k + 1) % n] - a;
+    const double l2 = ab.squaredNorm();
+    const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
 Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
   if (poly.empty()) return Vec2::Zero();
   // Shoelace centroid, relative to the first vertex to keep the products small.

@@ -18,6 +18,10 @@ std::vector<Vec2> convex_hull(const std::vector<Vec2>& points);
 /// degenerate (zero-area) polygon.
 Vec2 polygon_centroid(const std::vector<Vec2>& polygon);
 
+/// Distance (pixels) from `p` to the polyline through `points` (closed: also the segment
+/// from the last point back to the first); infinity for no points.
+double distance_to_polyline(const Vec2& p, const std::vector<Vec2>& points, bool closed);
+
 /// Length along the projected axis (pixels) of each end band of a ring whose projection
 /// spans `length` along the axis and `width` across it, its axis tilted out of the image
 /// plane by α (`sin_tilt` = sin α): the apex circle of an end projects as an ellipse whose

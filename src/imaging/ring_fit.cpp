@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "imaging/measure.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -513,9 +514,9 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
 // Stents of one shape share one cost profile. Returns one start per chain stent (empty
 // when the line is unusable), and the score margin to the best place at least half a
 // spacing away in `ambiguity` (px² summed over the chain).
-// `alternatives` (optional) receives, per whole number of spacings away (±1, ±2, ...), the
-// best place there and its score margin to the best (px²); with `forced_place` finite the
-// starts are those of the chain's first stent at that arc length instead of the best's.
+// `alternatives` (optional) receives the best place first, then, per whole number of
+// spacings away (±1, ±2, ...), the best place there, each with its score margin to the best
+// (px²) and its starts.
 struct ChainPlace {
   double place_mm = 0.0;   // arc length of the chain's first stent on the line
   double margin = 0.0;     // its score minus the best's, px²
@@ -524,8 +525,7 @@ struct ChainPlace {
 };
 std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
                              const WireDistance& dist, double lateral_mm, bool distal_end_free, double* ambiguity,
-                             double* best_score = nullptr, std::vector<ChainPlace>* alternatives = nullptr,
-                             double forced_place = std::numeric_limits<double>::quiet_NaN()) {
+                             double* best_score = nullptr, std::vector<ChainPlace>* alternatives = nullptr) {
   *ambiguity = 0.0;
   if (chain.empty() || !has_model(ctx, static_cast<std::size_t>(chain[0]), path_index)) return {};
   const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
@@ -645,7 +645,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
       const long m = std::lround(shifts);
       if (m == 0 || std::abs(shifts - static_cast<double>(m)) > 0.25) continue;
       const auto it = by_shift.find(m);
-      if (it == by_shift.end() || scores[q] - scores[best] < it->second.margin) by_shift[m] = {places[q], scores[q] - scores[best]};
+      if (it == by_shift.end() || scores[q] - scores[best] < it->second.margin) by_shift[m] = {places[q], scores[q] - scores[best], {}, {}};
     }
     for (const auto& [m, alt] : by_shift) alternatives->push_back(alt);
   }
@@ -932,17 +932,9 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.lumen_radius_mm = s.widest_lumen_mm;
     // How far beside its centerline line the ring was fitted (a start on the line reaches
     // 0.45 × its height by the fit alone; the chain scan's lateral starts go farther).
-    fit.off_line_px = std::numeric_limits<double>::infinity();
     fit.reach_from_line_px = 0.45 * ctx.stents[i].height_mm * fit.px_per_mm;
-    if (s.path >= 0) {
-      const std::vector<Vec2>& line = ctx.paths[static_cast<std::size_t>(s.path)].points_px;
-      for (std::size_t k = 0; k + 1 < line.size(); ++k) {
-        const Vec2 ab = line[k + 1] - line[k];
-        const double l2 = ab.squaredNorm();
-        const double t = l2 > 0.0 ? std::clamp((fit.center_px - line[k]).dot(ab) / l2, 0.0, 1.0) : 0.0;
-        fit.off_line_px = std::min(fit.off_line_px, (line[k] + t * ab - fit.center_px).norm());
-      }
-    }
+    fit.off_line_px = s.path >= 0 ? distance_to_polyline(fit.center_px, ctx.paths[static_cast<std::size_t>(s.path)].points_px, false)
+                                  : 0.0;  // no line: not beside one
   });
   return fits;
 }

@@ -22,6 +22,19 @@ TEST(PolygonCentroid, RectangleAndTriangleAreAnalytic) {
   EXPECT_NEAR((polygon_centroid(ell) - Vec2((4 * 2 + 3 * 0.5) / 7, (4 * 0.5 + 3 * 2.5) / 7)).norm(), 0.0, 1e-12);
 }
 
+// A unit square's outline: distances are analytic (to an edge, to a corner, inside).
+TEST(DistanceToPolyline, OpenAndClosedSquareOutline) {
+  const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_NEAR(distance_to_polyline(Vec2(0.5, -2.0), square, true), 2.0, 1e-12);           // below the first edge
+  EXPECT_NEAR(distance_to_polyline(Vec2(2.0, 2.0), square, true), std::sqrt(2.0), 1e-12); // beyond a corner
+  EXPECT_NEAR(distance_to_polyline(Vec2(0.5, 0.4), square, true), 0.4, 1e-12);            // inside, nearest edge
+  // Open: no closing edge from (0, 1) back to (0, 0), so the left side is farther.
+  EXPECT_NEAR(distance_to_polyline(Vec2(-0.5, 0.5), square, true), 0.5, 1e-12);
+  EXPECT_NEAR(distance_to_polyline(Vec2(-0.5, 0.5), square, false), std::hypot(0.5, 0.5), 1e-12);
+  EXPECT_NEAR(distance_to_polyline(Vec2(3.0, 4.0), {Vec2::Zero()}, false), 5.0, 1e-12);    // one point
+  EXPECT_TRUE(std::isinf(distance_to_polyline(Vec2::Zero(), {}, true)));
+}
+
 TEST(ConvexHull, DropsInteriorPointsAndHasPositiveArea) {
   std::vector<Vec2> pts{{0, 0}, {10, 0}, {10, 10}, {0, 10}, {5, 5}, {3, 7}, {5, 0}};
   const auto hull = convex_hull(pts);
