@@ -710,6 +710,31 @@ int marker_support(const DetectionContext& ctx, const std::vector<int>& chain, i
   return support;
 }
 
+// Where the wire alone does not tell a chain's place from one a whole number of stents
+// away (`places`: scan_chain's best and alternatives), its markers may: the place within
+// kAmbiguousPx2 of the best whose predicted markers have blobs, at least half of them and 2
+// more than at any other such place. Its index in `places`, or −1.
+int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
+                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
+  int expected = 0, best = -1, second = -1, chosen = -1;
+  for (std::size_t q = 0; q < places.size(); ++q) {
+    if (places[q].margin >= kAmbiguousPx2) continue;
+    const int support = marker_support(ctx, branch.stents, path_index, places[q].starts, blobs, match_mm, &expected);
+    log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
+               fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs");
+    if (support > best) {
+      second = best;
+      best = support;
+      chosen = static_cast<int>(q);
+    } else {
+      second = std::max(second, support);
+    }
+  }
+  if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) return -1;
+  log::debug("ring fit: branch ", branch.id, " placed by its markers (", best, " of ", expected, ")");
+  return chosen;
+}
+
 }  // namespace
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
@@ -778,33 +803,14 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity, nullptr, &places);
       log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
                  " px²");
-      // Where the wire alone does not tell the chain's place from one a whole number of
-      // stents away, its markers may: the place whose predicted markers have blobs, clearly
-      // more of them than at any other place the wire allows.
       bool anchored = false;
       std::vector<Vec2> starts_on_line = places.empty() ? std::vector<Vec2>{} : places.front().starts_on_line;
       if (ambiguity < kAmbiguousPx2 && !marker_blobs.empty()) {
-        int expected = 0, best = -1, second = -1;
-        std::size_t chosen = 0;
-        for (std::size_t q = 0; q < places.size(); ++q) {
-          if (places[q].margin >= kAmbiguousPx2) continue;
-          const int support = marker_support(ctx, chain, path_index, places[q].starts, marker_blobs, marker_match_mm, &expected);
-          log::debug("ring fit: branch ", ctx.branches[b].id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
-                     fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected,
-                     " markers on blobs");
-          if (support > best) {
-            second = best;
-            best = support;
-            chosen = q;
-          } else {
-            second = std::max(second, support);
-          }
-        }
-        if (expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2) {
+        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm);
+        if (q >= 0) {
           anchored = true;
-          starts = places[chosen].starts;
-          starts_on_line = places[chosen].starts_on_line;
-          log::debug("ring fit: branch ", ctx.branches[b].id, " placed by its markers (", best, " of ", expected, ")");
+          starts = places[static_cast<std::size_t>(q)].starts;
+          starts_on_line = places[static_cast<std::size_t>(q)].starts_on_line;
         }
       }
       for_each_index(chain.size(), [&](std::size_t k, std::size_t) {
