@@ -112,7 +112,8 @@ struct RingProblem {
     p.ey = x[9];
     return p;
   }
-  Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const {
+  /// Unloaded sample w at pose p, world mm.
+  Vec3 point(const Pose& p, const Vec3& w, double cphi, double sphi) const {
     const double sh = p.h / height0_mm;
     double x = cphi * w.x() - sphi * w.y(), y = sphi * w.x() + cphi * w.y();
     const double rho2 = std::max(1e-12, x * x + y * y);
@@ -122,8 +123,9 @@ struct RingProblem {
                       (1.0 + (p.ex * (x * x - y * y) + p.ey * 2.0 * x * y) / rho2);
     x *= sr;
     y *= sr;
-    return project(*P, p.c + x * p.e1 + y * p.e2 + sh * w.z() * p.a);
+    return p.c + x * p.e1 + y * p.e2 + sh * w.z() * p.a;
   }
+  Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const { return project(*P, point(p, w, cphi, sphi)); }
   // Penalty (px²) keeping the parameters physical: deployed radius within [0.55, 1] of the
   // unloaded one and the lumen's bound, height within [0.8, 1.45], shift and tilt bounded.
   double penalty(const Params& x) const {
@@ -913,6 +915,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.radius_mm = pose.r;
     fit.height_mm = pose.h;
     fit.curve_px = curves[i];
+    {
+      const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
+      fit.wire_mm.clear();
+      for (const Vec3& w : ctx.stents[i].wire_mm) fit.wire_mm.push_back(s.prob.point(pose, w, c, sn));
+      fit.e1 = pose.e1;
+      fit.e2 = pose.e2;
+    }
     // On its own wire: with the wire the other fitted rings pass over taken away (a ring
     // slid half onto its neighbour's wire is on wire, but not on its own).
     std::vector<char>& taken = scratch[worker];

@@ -32,6 +32,8 @@ struct RingFit {
   double height_mm = 0.0;       ///< deployed height of the model
   double cost = 0.0;            ///< final chamfer cost, px²
   std::vector<Vec2> curve_px;   ///< the projected model wire, in wire order (a closed loop)
+  std::vector<Vec3> wire_mm;    ///< the same in world mm (curve_px is its projection)
+  Vec3 e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  ///< the pose's frame across the axis (clock 0 and 90°)
   double on_wire = 0.0;         ///< fraction of curve_px within `near_px` of a wire pixel
   double on_own_wire = 0.0;     ///< ... of a wire pixel not within `near_px` of another fitted ring's wire
   double in_view = 0.0;         ///< fraction of curve_px inside the wire map's band box

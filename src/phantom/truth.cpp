@@ -3,8 +3,10 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
+#include "core/polyline.hpp"
 
 namespace evar::phantom {
 
@@ -32,17 +34,10 @@ std::vector<Vec3> sample_ring(const WireRing& ring, double max_spacing_mm) {
 
 Vec3 ring_barycenter(const std::vector<Vec3>& p) {
   require(p.size() >= 2, "truth: barycenter of fewer than 2 points");
-  Vec3 acc = Vec3::Zero();
-  double total = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& a = p[i];
-    const Vec3& b = p[(i + 1) % p.size()];
-    const double len = (b - a).norm();
-    acc += 0.5 * len * (a + b);
-    total += len;
-  }
-  require(total > 0.0, "truth: barycenter of a ring of zero length");
-  return acc / total;
+  const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Vec3 c = loop_length_centroid(p, nan);
+  require(c.allFinite(), "truth: barycenter of a ring of zero length");
+  return c;
 }
 
 Vec3 stent_axis(const WireRing& ring, const std::vector<int>& proximal_tips, const std::vector<int>& distal_tips) {

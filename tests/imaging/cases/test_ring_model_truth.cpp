@@ -9,9 +9,10 @@
 // 1 px: the raster is a 3 px band (each wire point and its 4-neighbours) on which the
 // truncated chamfer cost is zero, so every pose whose wire stays inside the band, up to its
 // half-width of 1 px off, fits perfectly (measured: 0.03–0.72 px at 0.000 px²).
-// Leg rings (pressed irregularly into the iliacs) are printed, not asserted: the rigid model
-// is 0.2–2.7 px off on them (docs/imaging.md, "Open problems"), which is why the detector
-// does not trust its leg fits.
+// Leg rings (pressed irregularly into the iliacs): the rigid model is up to 3–5 px off on
+// them (printed; docs/imaging.md, "Open problems"), which is one reason the detector does not
+// trust its leg fits. Deformed apex by apex (ring_deform.hpp) they must meet the issue's
+// 1 px on average — the model the legs need, once they are placed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "carm/carm_geometry.hpp"
 #include "device/device.hpp"
 #include "imaging/context.hpp"
+#include "imaging/ring_deform.hpp"
 #include "imaging/ring_fit.hpp"
 #include "imaging/separation.hpp"
 #include "imaging/wire_map.hpp"
@@ -57,7 +59,7 @@ imaging::WireMap truth_wire_map(const carm::Camera& camera, const std::vector<Ve
 
 class RingModelOnTruthWire : public ::testing::TestWithParam<test::PhantomCaseId> {};
 
-TEST_P(RingModelOnTruthWire, MainBodyRingsComeOutWithinAPixel) {
+TEST_P(RingModelOnTruthWire, MainRingsWithinAPixelLegRingsOnceDeformed) {
   const test::PhantomCaseId& id = GetParam();
   const io::CaseSpec spec = io::load_case(id.case_json());
   const device::Device device = device::build_device(io::read_device(spec.device_file));
@@ -68,7 +70,7 @@ TEST_P(RingModelOnTruthWire, MainBodyRingsComeOutWithinAPixel) {
   const imaging::DetectionContext ctx =
       imaging::build_detection_context(device, centerline, camera, image.width, image.height);
   ASSERT_EQ(truth.stents.size(), ctx.stents.size());
-  double main_worst = 0.0, leg_sum = 0.0, leg_worst = 0.0;
+  double main_worst = 0.0, leg_sum = 0.0, leg_worst = 0.0, deformed_sum = 0.0;
   int legs = 0;
   for (std::size_t i = 0; i < ctx.stents.size(); ++i) {
     const imaging::WireMap map = truth_wire_map(camera, truth.stents[i].points_mm, image.width, image.height);
@@ -91,8 +93,16 @@ TEST_P(RingModelOnTruthWire, MainBodyRingsComeOutWithinAPixel) {
     ASSERT_TRUE(fit.fitted) << "stent " << i << ": " << fit.reason;
     const double error = (fit.center_px - truth_px).norm();
     const bool main = device.stents[i].branch == "main";
-    std::printf("  %s stent %zu (%s): centre %.2f px off, cost %.3f px²\n", id.name().c_str(), i, main ? "main" : "leg",
-                error, fit.cost);
+    imaging::PosedRing posed{fit.wire_mm, fit.center_mm, fit.axis, fit.e1, fit.e2};
+    std::vector<Vec2> wire;
+    for (std::size_t g = 0; g < map.wire.size(); ++g)
+      if (map.wire[g]) wire.emplace_back(static_cast<double>(g % static_cast<std::size_t>(image.width)), static_cast<double>(g / static_cast<std::size_t>(image.width)));
+    const imaging::DeformedRing def = imaging::deform_ring(posed, ctx.projection, wire);
+    ASSERT_TRUE(def.deformed) << "stent " << i << ": " << def.apices << " apices found";
+    const double deformed_error = (def.centroid_px - truth_px).norm();
+    std::printf("  %s stent %zu (%s): centre %.2f px off at %.3f px²; deformed %.2f px off (%d points, rms %.2f / %.2f px)\n",
+                id.name().c_str(), i, main ? "main" : "leg", error, fit.cost, deformed_error, def.apices, def.forward_rms_px,
+                def.reverse_rms_px);
     if (main) {
       main_worst = std::max(main_worst, error);
       EXPECT_LE(error, 1.0) << "stent " << i;
@@ -100,10 +110,13 @@ TEST_P(RingModelOnTruthWire, MainBodyRingsComeOutWithinAPixel) {
       ++legs;
       leg_sum += error;
       leg_worst = std::max(leg_worst, error);
+      deformed_sum += deformed_error;
     }
   }
-  std::printf("| %-16s | main worst %.2f px | legs mean %.2f, worst %.2f px (%d) |\n", id.name().c_str(), main_worst,
-              legs ? leg_sum / legs : 0.0, leg_worst, legs);
+  std::printf("| %-16s | main worst %.2f px | legs mean %.2f, worst %.2f px; deformed mean %.2f px (%d) |\n",
+              id.name().c_str(), main_worst, legs ? leg_sum / legs : 0.0, leg_worst, legs ? deformed_sum / legs : 0.0, legs);
+  // Deformed apex by apex, the leg rings meet the 1 px mean on their own wire.
+  if (legs > 0) EXPECT_LE(deformed_sum / legs, 1.0);
 }
 
 // Seed 1 of every preset: round main rings (tube, fenestrated), a main body across a sac
