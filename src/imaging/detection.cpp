@@ -179,6 +179,28 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (fits[i].fitted) status[i] = ring_status(fits[i], params);
+  // The graft holds its rings at the device's spacing (deployed truth: 12.33–12.61 mm for
+  // 12.5 mm sewn): a ring fitted along its axis off the middle between its two neighbours'
+  // fits by more than spacing_slack_mm sits on part of its struts or on a neighbour's
+  // (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px off).
+  const std::vector<std::string> before = status;
+  for (const BranchContext& b : ctx.branches)
+    for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
+      const std::size_t p = static_cast<std::size_t>(b.stents[k - 1]), i = static_cast<std::size_t>(b.stents[k]),
+                        q = static_cast<std::size_t>(b.stents[k + 1]);
+      if (!fits[i].fitted || !before[i].empty() || !fits[p].fitted || !before[p].empty() || !fits[q].fitted || !before[q].empty()) continue;
+      auto along = [&](const ExpectedStent& st) {
+        return std::isfinite(st.branch_center_mm) ? st.branch_center_mm : st.position_mm;
+      };
+      const double s_prev = along(ctx.stents[i]) - along(ctx.stents[p]), s_next = along(ctx.stents[q]) - along(ctx.stents[i]);
+      const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
+      const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
+      const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
+      if (std::abs(shift_mm) > params.spacing_slack_mm)
+        status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
+                        b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
+                        fixed(params.spacing_slack_mm, 2), " mm)");
+    }
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
   std::vector<double> grow(fits.size(), params.ring_grow_mm * ppm);
   for (const BranchContext& b : ctx.branches)

@@ -115,6 +115,10 @@ struct DetectionParams {
   /// wire within the 2–3 px wire band all along; on the phantoms the fits found 2–5 px off
   /// cost ≥ 0.24 px², the right ones ≤ 0.2) and this fraction on its own wire.
   double max_ring_cost_px2 = 0.2;
+  /// A ring's fitted centre may sit this far (mm, along the axis) off the place its two
+  /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
+  /// the sewn one on the phantoms; fits on the wrong struts were 1.1–1.4 mm off).
+  double spacing_slack_mm = 0.75;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

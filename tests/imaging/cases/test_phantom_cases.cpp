@@ -113,7 +113,7 @@ struct CaseFigures {
 std::string reason_kind(const std::string& reason) {
   static const char* const kinds[] = {"outside the field of view", "too little wire", "wires merge", "overlaps a neighbour",
                                       "another branch", "ambiguous", "under markers", "diameter", "along its axis",
-                                      "wires joined", "beside stent", "no gap", "ring model does not fit", "does not fit closely"};
+                                      "wires joined", "beside stent", "no gap", "ring model does not fit", "does not fit closely", "off its place"};
   for (const char* k : kinds)
     if (reason.find(k) != std::string::npos) return k;
   return reason.substr(0, 40);
@@ -336,6 +336,23 @@ TEST(PhantomCaseMarkers, TheMarkersPlaceTheMainBodyWhereItsWireIsAmbiguous) {
   EXPECT_EQ(main_stents, 7);
   // 6 of 7 measured; 4 leaves room for a ring the noise pushes just under the trust test.
   EXPECT_GE(observed, 4);
+}
+
+// The graft holds its rings at the device's spacing: told that main-body stent 3 is sewn
+// 1.2 mm more distally than it is, the detector finds it where it is, 1.2 mm off the place its
+// neighbours' fits give it, and must report that instead of a ring on the wrong struts
+// (the failure this check catches: seeds 6 of bifurcated-20 and oblique, fits at
+// 0.13–0.16 px² 4.6–5.6 px off). Its neighbours stay observed.
+TEST(PhantomCaseSpacing, ARingOffItsPlaceBetweenItsNeighboursIsNotObserved) {
+  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const DetectedCase told(id, [](imaging::DetectionContext& ctx) {
+    ctx.stents[3].branch_center_mm += 1.2;
+    ctx.stents[3].position_mm += 1.2;
+  });
+  EXPECT_FALSE(told.obs[3].observed);
+  EXPECT_NE(told.obs[3].reason.find("off its place between stents 2 and 4"), std::string::npos) << "reason: " << told.obs[3].reason;
+  EXPECT_TRUE(told.obs[2].observed) << told.obs[2].reason;
+  EXPECT_TRUE(told.obs[4].observed) << told.obs[4].reason;
 }
 
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
