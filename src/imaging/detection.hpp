@@ -112,8 +112,9 @@ struct DetectionParams {
   double min_ring_on_wire = 0.9;
   /// The model's projected centre is the barycenter where the fit is this good: mean
   /// truncated squared distance (px²) at most max_ring_cost_px2 (rms ≤ 0.45 px: the model's
-  /// wire within the 2–3 px wire band all along; on the phantoms the fits found 2–5 px off
-  /// cost ≥ 0.24 px², the right ones ≤ 0.2) and this fraction on its own wire.
+  /// wire within the 2–3 px wire band all along; on the fixture seeds 1–3 the fits found
+  /// 2–5 px off cost ≥ 0.24 px², the right ones ≤ 0.2 — but at seed 6 two fits 4.6–5.6 px
+  /// off cost 0.13–0.16, which spacing_slack_mm catches) and this fraction on its own wire.
   double max_ring_cost_px2 = 0.2;
   /// A ring's fitted centre may sit this far (mm, along the axis) off the place its two
   /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
