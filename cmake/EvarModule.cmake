@@ -35,7 +35,7 @@ endfunction()
 # ${EVAR_PHANTOM_CASES_DIR}/<preset>-s<seed>/case.json. Every preset × seed below.
 set(EVAR_PHANTOM_CASES_DIR ${CMAKE_BINARY_DIR}/phantom-cases)
 set(EVAR_PHANTOM_PRESETS bifurcated-20 fenestrated tube oblique low-dose)
-set(EVAR_PHANTOM_SEEDS 1 2 3)
+set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 
 function(evar_add_phantom_cases)
   foreach(preset IN LISTS EVAR_PHANTOM_PRESETS)
