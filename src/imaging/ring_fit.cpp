@@ -712,6 +712,33 @@ int marker_support(const DetectionContext& ctx, const std::vector<int>& chain, i
   return support;
 }
 
+// The centerline line of each leg (`legs`: branch indices): the assignment (one line each)
+// whose chains, scanned with up to `lateral_mm` beside the line, score best in sum on
+// `rest`. Writes line_of[leg].
+void assign_leg_lines(const DetectionContext& ctx, const std::vector<std::size_t>& legs, const WireDistance& rest,
+                      double lateral_mm, std::vector<int>& line_of) {
+  std::vector<std::vector<double>> score(legs.size(), std::vector<double>(ctx.paths.size(), 0.0));
+  for (std::size_t l = 0; l < legs.size(); ++l)
+    for (std::size_t p = 0; p < ctx.paths.size(); ++p) {
+      double amb = 0.0;
+      const std::vector<int>& ch = ctx.branches[legs[l]].stents;
+      const std::vector<Vec2> st = scan_chain(ctx, ch, static_cast<int>(p), rest, lateral_mm, true, &amb, &score[l][p]);
+      if (st.empty()) score[l][p] = std::numeric_limits<double>::infinity();
+    }
+  std::vector<int> perm(ctx.paths.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  double best_total = std::numeric_limits<double>::infinity();
+  do {
+    double total = 0.0;
+    for (std::size_t l = 0; l < legs.size(); ++l)
+      total += l < perm.size() ? score[l][static_cast<std::size_t>(perm[l])] : std::numeric_limits<double>::infinity();
+    if (total < best_total) {
+      best_total = total;
+      for (std::size_t l = 0; l < legs.size() && l < perm.size(); ++l) line_of[legs[l]] = perm[l];
+    }
+  } while (legs.size() <= perm.size() && std::next_permutation(perm.begin(), perm.end()));
+}
+
 // Where the wire alone does not tell a chain's place from one a whole number of stents
 // away (`places`: scan_chain's best and alternatives), its markers may: the place within
 // kAmbiguousPx2 of the best whose predicted markers have blobs, at least half of them and 2
@@ -772,31 +799,10 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     for (std::size_t b : order_b) {
       const std::vector<int>& chain = ctx.branches[b].stents;
       if (chain.empty()) continue;
-      if (b != order_b.front() && line_of[b] < 0 && order_b.size() > 1 && b == order_b[1]) {
+      if (b != order_b.front() && line_of[b] < 0 && order_b.size() > 1 && b == order_b[1])
         // First leg: choose the assignment for all legs now (main body's wire taken away).
-        const WireDistance rest(map, &taken);
-        std::vector<std::size_t> legs(order_b.begin() + 1, order_b.end());
-        std::vector<std::vector<double>> score(legs.size(), std::vector<double>(ctx.paths.size(), 0.0));
-        for (std::size_t l = 0; l < legs.size(); ++l)
-          for (std::size_t p = 0; p < ctx.paths.size(); ++p) {
-            double amb = 0.0;
-            const std::vector<int>& ch = ctx.branches[legs[l]].stents;
-            const std::vector<Vec2> st = scan_chain(ctx, ch, static_cast<int>(p), rest, 0.6 * main_radius_mm, true, &amb, &score[l][p]);
-            if (st.empty()) score[l][p] = std::numeric_limits<double>::infinity();
-          }
-        std::vector<int> perm(ctx.paths.size());
-        std::iota(perm.begin(), perm.end(), 0);
-        double best_total = std::numeric_limits<double>::infinity();
-        do {
-          double total = 0.0;
-          for (std::size_t l = 0; l < legs.size(); ++l)
-            total += l < perm.size() ? score[l][static_cast<std::size_t>(perm[l])] : std::numeric_limits<double>::infinity();
-          if (total < best_total) {
-            best_total = total;
-            for (std::size_t l = 0; l < legs.size() && l < perm.size(); ++l) line_of[legs[l]] = perm[l];
-          }
-        } while (legs.size() <= perm.size() && std::next_permutation(perm.begin(), perm.end()));
-      }
+        assign_leg_lines(ctx, std::vector<std::size_t>(order_b.begin() + 1, order_b.end()), WireDistance(map, &taken),
+                         0.6 * main_radius_mm, line_of);
       const int path_index = line_of[b] >= 0 ? line_of[b] : start[static_cast<std::size_t>(chain.front())].path;
       const WireDistance rest(map, &taken);
       double ambiguity = 0.0;
