@@ -102,17 +102,6 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
 }
 
-// Lumen radius (mm) of `path` at arc length `s_mm`, linear between points; 0 if unknown.
-double lumen_radius_at(const ProjectedPath& path, double s_mm) {
-  if (path.radius_mm.empty()) return 0.0;
-  const auto it = std::lower_bound(path.arc_mm.begin(), path.arc_mm.end(), s_mm);
-  if (it == path.arc_mm.begin()) return path.radius_mm.front();
-  if (it == path.arc_mm.end()) return path.radius_mm.back();
-  const std::size_t i = static_cast<std::size_t>(it - path.arc_mm.begin());
-  const double span = path.arc_mm[i] - path.arc_mm[i - 1];
-  const double f = span > 0.0 ? (s_mm - path.arc_mm[i - 1]) / span : 0.0;
-  return path.radius_mm[i - 1] + f * (path.radius_mm[i] - path.radius_mm[i - 1]);
-}
 
 // Count-only markers: each goes to the observed stent whose hull holds it, or the nearest
 // within `reach_px` (markers sit on the graft, close to the hull).
@@ -174,8 +163,6 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double near_px = 1.0 + 0.5 * wire_px;
   const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm);
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
-  // A ring's wire is followed past its model's reach only when its neighbours' models are
-  // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (fits[i].fitted) status[i] = ring_status(fits[i], params);
@@ -189,10 +176,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       const std::size_t p = static_cast<std::size_t>(b.stents[k - 1]), i = static_cast<std::size_t>(b.stents[k]),
                         q = static_cast<std::size_t>(b.stents[k + 1]);
       if (!fits[i].fitted || !before[i].empty() || !fits[p].fitted || !before[p].empty() || !fits[q].fitted || !before[q].empty()) continue;
-      auto along = [&](const ExpectedStent& st) {
-        return std::isfinite(st.branch_center_mm) ? st.branch_center_mm : st.position_mm;
-      };
-      const double s_prev = along(ctx.stents[i]) - along(ctx.stents[p]), s_next = along(ctx.stents[q]) - along(ctx.stents[i]);
+      const double s_prev = branch_position_mm(ctx.stents[i]) - branch_position_mm(ctx.stents[p]),
+                   s_next = branch_position_mm(ctx.stents[q]) - branch_position_mm(ctx.stents[i]);
       const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
       const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
       const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
@@ -201,6 +186,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
                         b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
                         fixed(params.spacing_slack_mm, 2), " mm)");
     }
+  // A ring's wire is followed past its model's reach only when its neighbours' models are
+  // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
   std::vector<double> grow(fits.size(), params.ring_grow_mm * ppm);
   for (const BranchContext& b : ctx.branches)
@@ -411,7 +398,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       if (!o.observed || st.marker_positions_mm.empty()) continue;
       const StentRegion& r = regions[static_cast<std::size_t>(o.stent_index)];
       const double radius = 0.5 * st.diameter_mm;
-      const double lumen = r.path >= 0 ? lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm) : 0.0;
+      const double lumen = r.path >= 0 ? lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm, 0.0) : 0.0;
       models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
                         lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
     }

@@ -18,11 +18,6 @@ double wrap_positive(double a) {
   return a < 0.0 ? a + kTwoPi : a;
 }
 
-Vec2 project(const Mat34& P, const Vec3& X) {
-  const Vec3 x = P.leftCols<3>() * X + P.col(3);
-  return {x.x() / x.z(), x.y() / x.z()};
-}
-
 // d(pixel)/d(world) at X: rows (a − u c)/h, (b − v c)/h for P's rows a, b, c and h = c·X + c0.
 Eigen::Matrix<double, 2, 3> projection_jacobian(const Mat34& P, const Vec3& X) {
   const Vec3 x = P.leftCols<3>() * X + P.col(3);
@@ -35,13 +30,13 @@ Eigen::Matrix<double, 2, 3> projection_jacobian(const Mat34& P, const Vec3& X) {
 
 }  // namespace
 
-DeformedRing deform_ring(const PosedRing& ring, const Mat34& P, const std::vector<Vec2>& wire_px,
+DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<Vec2>& wire_px,
                          const DeformParams& params) {
   DeformedRing out;
   const std::size_t n = ring.wire_mm.size();
   out.wire_mm = ring.wire_mm;
   out.curve_px.resize(n);
-  for (std::size_t k = 0; k < n; ++k) out.curve_px[k] = project(P, ring.wire_mm[k]);
+  for (std::size_t k = 0; k < n; ++k) out.curve_px[k] = project_px(P, ring.wire_mm[k]);
   out.centroid_px = loop_length_centroid(out.curve_px, Vec2(Vec2::Zero()));
   if (n < 8 || wire_px.empty()) return out;
 
@@ -132,7 +127,7 @@ DeformedRing deform_ring(const PosedRing& ring, const Mat34& P, const std::vecto
       const Vec3 d = (1.0 - frac[k]) * q.segment<3>(static_cast<Eigen::Index>(3 * a)) +
                      frac[k] * q.segment<3>(static_cast<Eigen::Index>(3 * b));
       X[k] = ring.wire_mm[k] + d;
-      x[k] = project(P, X[k]);
+      x[k] = project_px(P, X[k]);
       J[k] = projection_jacobian(P, X[k]);
     }
   };

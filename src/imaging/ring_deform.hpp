@@ -25,15 +25,9 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "imaging/ring_fit.hpp"
 
 namespace evar::imaging {
-
-/// A fitted ring in world coordinates: its wire samples (closed loop, wire order), its
-/// centre and axis, and each sample's axial coordinate and clock angle about the axis.
-struct PosedRing {
-  std::vector<Vec3> wire_mm;
-  Vec3 center_mm = Vec3::Zero(), axis = Vec3::UnitZ(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();
-};
 
 struct DeformParams {
   double prior_mm = 1.5;        ///< sd of an apex's displacement about the rigid pose
@@ -56,9 +50,10 @@ struct DeformedRing {
   int apices = 0;
 };
 
-/// Deforms `ring` (projected with the 3×4 `P`, depth-normalised) onto `wire_px` (pixel
-/// centres of the wire the ring may use: its own).
-DeformedRing deform_ring(const PosedRing& ring, const Mat34& P, const std::vector<Vec2>& wire_px,
+/// Deforms the fitted ring `fit` (its RingFit::wire_mm, centre, axis and frame; projected
+/// with the 3×4 `P`, depth-normalised) onto `wire_px` (pixel centres of the wire the ring may
+/// use: its own).
+DeformedRing deform_ring(const RingFit& fit, const Mat34& P, const std::vector<Vec2>& wire_px,
                          const DeformParams& params = {});
 
 }  // namespace evar::imaging

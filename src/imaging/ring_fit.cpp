@@ -75,11 +75,6 @@ private:
   std::vector<float> d_;
 };
 
-Vec2 project(const Mat34& P, const Vec3& X, double* depth = nullptr) {
-  const Vec3 x = P.leftCols<3>() * X + P.col(3);
-  if (depth) *depth = x.z();
-  return {x.x() / x.z(), x.y() / x.z()};
-}
 
 // One ring's model and its start: what a cost evaluation needs, precomputed.
 struct RingProblem {
@@ -125,7 +120,7 @@ struct RingProblem {
     y *= sr;
     return p.c + x * p.e1 + y * p.e2 + sh * w.z() * p.a;
   }
-  Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const { return project(*P, point(p, w, cphi, sphi)); }
+  Vec2 sample(const Pose& p, const Vec3& w, double cphi, double sphi) const { return project_px(*P, point(p, w, cphi, sphi)); }
   // Penalty (px²) keeping the parameters physical: deployed radius within [0.55, 1] of the
   // unloaded one and the lumen's bound, height within [0.8, 1.45], shift and tilt bounded.
   double penalty(const Params& x) const {
@@ -334,7 +329,7 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   prob.b1 = prob.axis0.unitOrthogonal();
   prob.b2 = prob.axis0.cross(prob.b1);
   double depth = 0.0;
-  project(ctx.projection, path.points_mm[near], &depth);
+  project_px(ctx.projection, path.points_mm[near], &depth);
   out.M_inv = ctx.projection.leftCols<3>().inverse();
   out.source = -out.M_inv * ctx.projection.col(3);
   prob.center0 = out.source + depth * (out.M_inv * Vec3(start_px.x(), start_px.y(), 1.0));
@@ -348,7 +343,7 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   const double reach = std::max(prob.radius0_mm, 0.75 * prob.height0_mm) * out.ppm * 1.4 + prob.max_shift_px + prob.tau_px + 4.0;
   out.window = {static_cast<int>(std::floor(start_px.x() - reach)), static_cast<int>(std::floor(start_px.y() - reach)),
                 static_cast<int>(std::ceil(start_px.x() + reach)), static_cast<int>(std::ceil(start_px.y() + reach))};
-  const Vec2 ax = project(ctx.projection, prob.center0 + prob.axis0) - project(ctx.projection, prob.center0);
+  const Vec2 ax = project_px(ctx.projection, prob.center0 + prob.axis0) - project_px(ctx.projection, prob.center0);
   out.axis_px = ax.norm() > 1e-9 ? ax.normalized() : Vec2::UnitY();
   return "";
 }
@@ -536,10 +531,8 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
   const std::size_t n_s = static_cast<std::size_t>(std::floor((s_back - s_front) / kStepMm)) + 1;
   if (n_s < 2) return {};
   auto offset = [&](int i) {
-    const ExpectedStent& st = ctx.stents[static_cast<std::size_t>(i)];
-    const ExpectedStent& s0 = ctx.stents[static_cast<std::size_t>(chain[0])];
-    return std::isfinite(st.branch_center_mm) && std::isfinite(s0.branch_center_mm) ? st.branch_center_mm - s0.branch_center_mm
-                                                                                      : st.position_mm - s0.position_mm;
+    return branch_position_mm(ctx.stents[static_cast<std::size_t>(i)]) -
+           branch_position_mm(ctx.stents[static_cast<std::size_t>(chain[0])]);
   };
   // Cost profile of one stent shape along the line, and the best lateral offset (px) there.
   // (on_line_px: the best shift with no lateral offset, the alternative start.)
@@ -945,8 +938,8 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     fit.on_own_wire = static_cast<double>(on_own) / fit.curve_px.size();
     fit.in_view = static_cast<double>(in) / fit.curve_px.size();
     double depth = 0.0;
-    fit.center_px = project(ctx.projection, pose.c, &depth);
-    const Vec2 tip = project(ctx.projection, pose.c + pose.a);
+    fit.center_px = project_px(ctx.projection, pose.c, &depth);
+    const Vec2 tip = project_px(ctx.projection, pose.c + pose.a);
     fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
     fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
     fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));

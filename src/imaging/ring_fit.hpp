@@ -12,6 +12,7 @@
 // side) the wire map has no gaps left to split at; the model knows each ring's shape, so a
 // wire pixel goes to the fitted ring whose projected wire passes nearest it, and only a
 // pixel about as near to two rings (a crossing) is left to neither.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,22 @@
 #include "imaging/wire_map.hpp"
 
 namespace evar::imaging {
+
+/// World point X (mm) -> pixel (u, v) with a depth-normalised 3×4 projection
+/// (DetectionContext::projection); `depth` (optional) receives its depth along the
+/// principal axis, mm.
+inline Vec2 project_px(const Mat34& P, const Vec3& X, double* depth = nullptr) {
+  const Vec3 x = P.leftCols<3>() * X + P.col(3);
+  if (depth) *depth = x.z();
+  return {x.x() / x.z(), x.y() / x.z()};
+}
+
+/// A stent's place along its own branch, mm: its centre's distance from the branch start
+/// where known (ExpectedStent::branch_center_mm), else its place along the device
+/// (position_mm). Differences between stents of one branch are the device's spacing.
+inline double branch_position_mm(const ExpectedStent& st) {
+  return std::isfinite(st.branch_center_mm) ? st.branch_center_mm : st.position_mm;
+}
 
 struct RingFit {
   bool fitted = false;          ///< false: no model, no start or no projection (then `reason`)

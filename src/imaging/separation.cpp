@@ -445,17 +445,6 @@ void refit_parts(Chain& c, const DetectionContext& ctx, const Profile& prof, con
   }
 }
 
-// Lumen radius of `path` at arc length `s_mm` (linear between points), mm; `fallback` when
-// the line has none.
-double lumen_radius_at(const ProjectedPath& path, double s_mm, double fallback) {
-  if (path.radius_mm.empty()) return fallback;
-  const auto& a = path.arc_mm;
-  const auto it = std::upper_bound(a.begin(), a.end(), s_mm);
-  const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - a.begin()), 1, a.size() - 1) - 1;
-  const double len = a[i + 1] - a[i];
-  const double t = len > 0.0 ? std::clamp((s_mm - a[i]) / len, 0.0, 1.0) : 0.0;
-  return path.radius_mm[i] + t * (path.radius_mm[i + 1] - path.radius_mm[i]);
-}
 
 
 // Wire density between rings i and i+1 of a single-branch chain, measured along a boundary
@@ -582,6 +571,16 @@ void trim_pieces_beside(const Chain& c, const WireMap& map, const std::vector<in
 }
 
 }  // namespace
+
+double lumen_radius_at(const ProjectedPath& path, double s_mm, double fallback) {
+  if (path.radius_mm.empty()) return fallback;
+  const auto& a = path.arc_mm;
+  const auto it = std::upper_bound(a.begin(), a.end(), s_mm);
+  const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - a.begin()), 1, a.size() - 1) - 1;
+  const double len = a[i + 1] - a[i];
+  const double t = len > 0.0 ? std::clamp((s_mm - a[i]) / len, 0.0, 1.0) : 0.0;
+  return path.radius_mm[i] + t * (path.radius_mm[i + 1] - path.radius_mm[i]);
+}
 
 Vec2 path_point_at(const ProjectedPath& path, double s_mm, double* px_per_mm) {
   const auto& a = path.arc_mm;

@@ -48,6 +48,10 @@ struct StentRegion {
 std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionContext& context,
                                          const DetectionParams& params);
 
+/// Lumen radius of `path` at arc length `s_mm` (linear between points, clamped to the
+/// line), mm; `fallback` when the line has none.
+double lumen_radius_at(const ProjectedPath& path, double s_mm, double fallback);
+
 /// Point of `path` at arc length `s_mm` (clamped to the line), pixels, and its px per mm.
 Vec2 path_point_at(const ProjectedPath& path, double s_mm, double* px_per_mm = nullptr);
 

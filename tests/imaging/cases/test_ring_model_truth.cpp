@@ -93,11 +93,10 @@ TEST_P(RingModelOnTruthWire, MainRingsWithinAPixelLegRingsOnceDeformed) {
     ASSERT_TRUE(fit.fitted) << "stent " << i << ": " << fit.reason;
     const double error = (fit.center_px - truth_px).norm();
     const bool main = device.stents[i].branch == "main";
-    imaging::PosedRing posed{fit.wire_mm, fit.center_mm, fit.axis, fit.e1, fit.e2};
     std::vector<Vec2> wire;
     for (std::size_t g = 0; g < map.wire.size(); ++g)
       if (map.wire[g]) wire.emplace_back(static_cast<double>(g % static_cast<std::size_t>(image.width)), static_cast<double>(g / static_cast<std::size_t>(image.width)));
-    const imaging::DeformedRing def = imaging::deform_ring(posed, ctx.projection, wire);
+    const imaging::DeformedRing def = imaging::deform_ring(fit, ctx.projection, wire);
     ASSERT_TRUE(def.deformed) << "stent " << i << ": " << def.apices << " apices found";
     const double deformed_error = (def.centroid_px - truth_px).norm();
     std::printf("  %s stent %zu (%s): centre %.2f px off at %.3f px²; deformed %.2f px off (%d points, rms %.2f / %.2f px)\n",
