@@ -154,6 +154,95 @@ std::string ring_status(const RingFit& f, const DetectionParams& params) {
   return "";
 }
 
+// Where ring k of branch b belongs by its trusted neighbours' fits (`trusted`, per stent)
+// and the device's spacing (branch_position_mm): between the neighbours on both sides, or
+// a spacing on from a neighbour on one side along the chain's direction there (that
+// neighbour and the next one on its side) or, for want of it, along the neighbour's fitted
+// axis. `dir`: the chain's direction at the ring, proximal -> distal.
+struct SpacingPlace {
+  bool known = false;
+  int neighbours = 0;  ///< how well it is known: 1 one neighbour and its axis, 2 two on one side, 3 one on each side
+  Vec3 center_mm = Vec3::Zero(), dir = Vec3::UnitZ();
+};
+SpacingPlace place_between(const DetectionContext& ctx, const std::vector<RingFit>& fits, const BranchContext& b,
+                           std::size_t k, const std::vector<char>& trusted) {
+  SpacingPlace out;
+  auto ok = [&](long m) { return m >= 0 && m < static_cast<long>(b.stents.size()) && trusted[static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)])]; };
+  auto at = [&](long m) { return static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)]); };
+  const long kk = static_cast<long>(k);
+  const double s_i = branch_position_mm(ctx.stents[at(kk)]);
+  if (ok(kk - 1) && ok(kk + 1)) {
+    const RingFit &fp = fits[at(kk - 1)], &fq = fits[at(kk + 1)];
+    const double sp = branch_position_mm(ctx.stents[at(kk - 1)]), sq = branch_position_mm(ctx.stents[at(kk + 1)]);
+    out.center_mm = fp.center_mm + (fq.center_mm - fp.center_mm) * ((s_i - sp) / (sq - sp));
+    out.dir = (fq.center_mm - fp.center_mm).normalized();
+    out.known = true;
+    out.neighbours = 3;  // both sides: better than one side's two
+    return out;
+  }
+  for (const long side : {-1L, 1L}) {
+    if (!ok(kk + side)) continue;
+    const RingFit& f = fits[at(kk + side)];
+    Vec3 dir = f.axis;  // proximal -> distal
+    out.neighbours = 1;
+    if (ok(kk + 2 * side)) {
+      dir = (side < 0 ? f.center_mm - fits[at(kk + 2 * side)].center_mm : fits[at(kk + 2 * side)].center_mm - f.center_mm).normalized();
+      out.neighbours = 2;
+    }
+    out.center_mm = f.center_mm + (s_i - branch_position_mm(ctx.stents[at(kk + side)])) * dir;
+    out.dir = dir;
+    out.known = true;
+    return out;
+  }
+  return out;
+}
+
+// A ring refused for its fit (off its wire, off its place, beside its line) next to trusted
+// neighbours is fitted anew where they and the device's spacing put it, held within
+// kHold × its height (refit_ring_at), and observed if that fit passes every check the first
+// one had to, its spacing included. Repeated while rings are rescued: a rescued ring places
+// the next. Legs of bifurcated devices are not (their rings are not trusted).
+// Why: most refused main rings were not rings the model cannot follow but fits that slid
+// 4–28 px onto a neighbour's wire or part of their struts (measured on seeds 1–7).
+void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                              double near_px, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+  constexpr double kHold = 0.2;
+  std::vector<char> trusted(fits.size(), 0);
+  std::vector<int> tried_with(fits.size(), 0);  // trusted neighbours at the last attempt (tried again with more)
+  for (std::size_t i = 0; i < fits.size(); ++i) trusted[i] = fits[i].fitted && status[i].empty();
+  const std::size_t branches = ctx.branches.size() > 1 ? 1 : ctx.branches.size();
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t bi = 0; bi < branches; ++bi) {
+      const BranchContext& b = ctx.branches[bi];
+      for (std::size_t k = 0; k < b.stents.size(); ++k) {
+        const std::size_t i = static_cast<std::size_t>(b.stents[k]);
+        if (trusted[i] || !fits[i].fitted || fits[i].path < 0) continue;
+        const RingFit& f = fits[i];
+        // Refused for its fit, not for its place (ambiguous chain, field of view).
+        if (!f.reason.empty() || f.in_view < 0.95) continue;
+        const SpacingPlace place = place_between(ctx, fits, b, k, trusted);
+        if (!place.known || place.neighbours <= tried_with[i]) continue;
+        tried_with[i] = place.neighbours;
+        RingFit refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px);
+        std::string why = refit.fitted ? ring_status(refit, params) : refit.reason;
+        const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
+        if (why.empty() && std::abs(off_mm) > params.spacing_slack_mm)
+          why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours");
+        log::debug("ring fit: stent ", i, " refitted between its neighbours: cost ", fixed(refit.cost, 2), " px², ",
+                   fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ", fixed(off_mm, 2), " mm off its place, centre (",
+                   fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ") px",
+                   why.empty() ? ": observed" : ": ", why);
+        if (!why.empty()) continue;
+        fits[i] = std::move(refit);
+        status[i].clear();
+        trusted[i] = 1;
+        changed = true;
+      }
+    }
+  }
+}
+
 // Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
 // fit's pose as prior; a ring whose model does not sit on the wire gets the reason instead.
 void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
@@ -161,7 +250,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double ppm = typical_px_per_mm(ctx);
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
-  const std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm);
+  std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm);
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
@@ -186,6 +275,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
                         b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
                         fixed(params.spacing_slack_mm, 2), " mm)");
     }
+  if (params.refit_between_neighbours) refit_between_neighbours(map, ctx, params, near_px, fits, status);
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };

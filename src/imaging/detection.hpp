@@ -120,6 +120,13 @@ struct DetectionParams {
   /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
   /// the sewn one on the phantoms; fits on the wrong struts were 1.1–1.4 mm off).
   double spacing_slack_mm = 0.75;
+  /// A ring refused for its fit (off its wire, off its place, beside its line) whose
+  /// neighbours on its branch are trusted is fitted anew where their fits and the device's
+  /// spacing put it, held within 0.2 × its height of that place, and observed if that fit
+  /// passes every check (legs of bifurcated devices excepted: their rings are not trusted).
+  /// On the phantoms the refused main rings were mostly fits slid 4–28 px onto a neighbour's
+  /// wire or part of their own struts; refitted so, 12 of them came out within 0.82 px.
+  bool refit_between_neighbours = true;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

@@ -757,6 +757,52 @@ int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, i
   return chosen;
 }
 
+
+// Fills `fit` (fitted) from stent i's setup `s` and its projected model `curve`: the pose,
+// and the fractions of the curve on the wire (`all`), on its own wire (`own`: the other
+// fitted rings' wire taken away — a ring slid half onto its neighbour's wire is on wire,
+// but not on its own) and in the band.
+void report_fit(const DetectionContext& ctx, std::size_t i, const RingSetup& s, const std::vector<Vec2>& curve,
+                const WireDistance& all, const WireDistance& own, double near_px, RingFit& fit) {
+  const RingProblem::Pose pose = s.prob.pose(s.x);
+  fit.cost = s.prob.cost(s.x, all);
+  fit.center_mm = pose.c;
+  fit.axis = pose.a;
+  fit.twist_rad = pose.phi;
+  fit.radius_mm = pose.r;
+  fit.height_mm = pose.h;
+  fit.curve_px = curve;
+  fit.path = s.path;
+  {
+    const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
+    fit.wire_mm.clear();
+    for (const Vec3& w : ctx.stents[i].wire_mm) fit.wire_mm.push_back(s.prob.point(pose, w, c, sn));
+    fit.e1 = pose.e1;
+    fit.e2 = pose.e2;
+  }
+  int on = 0, on_own = 0, in = 0;
+  for (const Vec2& q : fit.curve_px) {
+    if (all.inside(q.x(), q.y())) ++in;
+    if (all.at(q.x(), q.y(), 1e9) <= near_px) ++on;
+    if (own.at(q.x(), q.y(), 1e9) <= near_px) ++on_own;
+  }
+  fit.on_wire = static_cast<double>(on) / fit.curve_px.size();
+  fit.on_own_wire = static_cast<double>(on_own) / fit.curve_px.size();
+  fit.in_view = static_cast<double>(in) / fit.curve_px.size();
+  double depth = 0.0;
+  fit.center_px = project_px(ctx.projection, pose.c, &depth);
+  const Vec2 tip = project_px(ctx.projection, pose.c + pose.a);
+  fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
+  fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
+  fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
+  fit.lumen_radius_mm = s.widest_lumen_mm;
+  // How far beside its centerline line the ring was fitted (a start on the line reaches
+  // 0.45 × its height by the fit alone; the chain scan's lateral starts go farther).
+  fit.reach_from_line_px = 0.45 * ctx.stents[i].height_mm * fit.px_per_mm;
+  fit.off_line_px = s.path >= 0 ? distance_to_polyline(fit.center_px, ctx.paths[static_cast<std::size_t>(s.path)].points_px, false)
+                                : 0.0;  // no line: not beside one
+}
+
 }  // namespace
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
@@ -905,52 +951,52 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   for_each_index(n, [&](std::size_t i, std::size_t worker) {
     RingFit& fit = fits[i];
     if (!fit.fitted) return;
-    const RingSetup& s = setups[i];
-    const RingProblem::Pose pose = s.prob.pose(s.x);
-    fit.cost = s.prob.cost(s.x, all);
-    fit.center_mm = pose.c;
-    fit.axis = pose.a;
-    fit.twist_rad = pose.phi;
-    fit.radius_mm = pose.r;
-    fit.height_mm = pose.h;
-    fit.curve_px = curves[i];
-    {
-      const double c = std::cos(pose.phi), sn = std::sin(pose.phi);
-      fit.wire_mm.clear();
-      for (const Vec3& w : ctx.stents[i].wire_mm) fit.wire_mm.push_back(s.prob.point(pose, w, c, sn));
-      fit.e1 = pose.e1;
-      fit.e2 = pose.e2;
-    }
-    // On its own wire: with the wire the other fitted rings pass over taken away (a ring
-    // slid half onto its neighbour's wire is on wire, but not on its own).
     std::vector<char>& taken = scratch[worker];
     const auto any = [](std::size_t) { return true; };
     final_near.apply(taken, i, any, 1);
     const WireDistance own(map, &taken, &setups[i].window);
     final_near.apply(taken, i, any, 0);
-    int on = 0, on_own = 0, in = 0;
-    for (const Vec2& q : fit.curve_px) {
-      if (all.inside(q.x(), q.y())) ++in;
-      if (all.at(q.x(), q.y(), 1e9) <= near_px) ++on;
-      if (own.at(q.x(), q.y(), 1e9) <= near_px) ++on_own;
-    }
-    fit.on_wire = static_cast<double>(on) / fit.curve_px.size();
-    fit.on_own_wire = static_cast<double>(on_own) / fit.curve_px.size();
-    fit.in_view = static_cast<double>(in) / fit.curve_px.size();
-    double depth = 0.0;
-    fit.center_px = project_px(ctx.projection, pose.c, &depth);
-    const Vec2 tip = project_px(ctx.projection, pose.c + pose.a);
-    fit.axis_px = (tip - fit.center_px).norm() > 1e-9 ? (tip - fit.center_px).normalized() : Vec2::UnitY();
-    fit.px_per_mm = 1.0 / (depth * (s.M_inv * Vec3(1.0, 0.0, 0.0))).norm();  // across the ray at the centre's depth
-    fit.sin_tilt = std::abs((pose.c - s.source).normalized().dot(pose.a));
-    fit.lumen_radius_mm = s.widest_lumen_mm;
-    // How far beside its centerline line the ring was fitted (a start on the line reaches
-    // 0.45 × its height by the fit alone; the chain scan's lateral starts go farther).
-    fit.reach_from_line_px = 0.45 * ctx.stents[i].height_mm * fit.px_per_mm;
-    fit.off_line_px = s.path >= 0 ? distance_to_polyline(fit.center_px, ctx.paths[static_cast<std::size_t>(s.path)].points_px, false)
-                                  : 0.0;  // no line: not beside one
+    report_fit(ctx, i, setups[i], curves[i], all, own, near_px, fit);
   });
   return fits;
+}
+
+
+RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
+                      int path_index, const Vec3& center_mm, double hold, double near_px) {
+  require(i < fits.size() && fits.size() == ctx.stents.size(), "refit_ring_at: stent ", i, " of ", fits.size(),
+          " fits for a device of ", ctx.stents.size(), " stents");
+  RingFit fit;
+  RingSetup s;
+  fit.reason = set_up(ctx, i, path_index, project_px(ctx.projection, center_mm), hold, s);
+  if (!fit.reason.empty()) return fit;
+  fit.fitted = true;
+  std::vector<std::vector<Vec2>> others(fits.size());
+  for (std::size_t j = 0; j < fits.size(); ++j)
+    if (j != i && fits[j].fitted) others[j] = fits[j].curve_px;
+  std::vector<char> taken(map.wire.size(), 0);
+  const NearSets near(map, others, near_px);
+  near.apply(taken, i, [](std::size_t) { return true; }, 1);
+  const WireDistance rest(map, &taken, &s.window), all(map);
+  search(s, rest, nullptr);
+  // Of its local optima, the one that leaves least of the free wire inside it unexplained
+  // (as fit_rings chooses).
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<Vec2> curve;
+  Params chosen = s.x;
+  for (const auto& cand : s.candidates) {
+    const std::vector<Vec2> c = curve_at(s.prob, cand.first, ctx.stents[i]);
+    const double score = s.prob.cost(cand.first, rest) + s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
+    if (score < best) {
+      best = score;
+      chosen = cand.first;
+      curve = c;
+    }
+  }
+  s.x = chosen;
+  if (curve.empty()) curve = curve_of(s, ctx.stents[i]);
+  report_fit(ctx, i, s, curve, all, rest, near_px, fit);
+  return fit;
 }
 
 }  // namespace evar::imaging

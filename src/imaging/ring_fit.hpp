@@ -61,6 +61,7 @@ struct RingFit {
   double lumen_radius_mm = 0.0; ///< widest lumen radius over the stent's height where it was fitted (0 = unknown)
   double off_line_px = 0.0;     ///< distance of center_px from its centerline line's projection
   double reach_from_line_px = 0.0;  ///< how far the fit alone moves a ring started on the line (0.45 × its height)
+  int path = -1;                ///< the centerline line (DetectionContext::paths) it was fitted beside
 };
 
 /// Fits every stent that has a wire model and a start. `near_px` is the distance within
@@ -72,6 +73,16 @@ struct RingFit {
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
                                const std::vector<StentRegion>& start, double near_px,
                                const std::vector<Vec2>& marker_blobs = {}, double marker_match_mm = 2.5);
+
+/// Stent i fitted anew from the 3D point `center_mm` (where its trusted neighbours' fits and
+/// the device's spacing put it), beside centerline line `path_index`, held within `hold` ×
+/// its height of that start, on the wire the other fitted rings of `fits` leave (their
+/// projected models' wire within `near_px` taken away). Its RingFit::on_own_wire is measured
+/// on that same wire. Why: a ring whose own search slid onto a neighbour's wire, or onto part
+/// of its struts, is refused ("does not fit the wire", "off its place"); started where the
+/// graft holds it and held there, it can only fit its own wire — or stay refused.
+RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
+                      int path_index, const Vec3& center_mm, double hold, double near_px);
 
 // assign_to_rings (ring_assign.hpp) gives each fitted ring its wire pixels.
 

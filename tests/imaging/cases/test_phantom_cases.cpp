@@ -49,11 +49,13 @@ struct DetectedCase {
   std::vector<imaging::StentObservation> obs;
 
   /// `edit` (optional) changes the context before detection (what the detector is told).
-  explicit DetectedCase(const test::PhantomCaseId& id, const std::function<void(imaging::DetectionContext&)>& edit = {})
+  explicit DetectedCase(const test::PhantomCaseId& id, const std::function<void(imaging::DetectionContext&)>& edit = {},
+                        const imaging::DetectionParams& with = {})
       : spec(io::load_case(id.case_json())),
         device(device::build_device(io::read_device(spec.device_file))),
         camera(carm::from_view(spec.views.at(0), id.case_json() + ": views[0]")),
-        truth(io::read_truth(*spec.truth_file)) {
+        truth(io::read_truth(*spec.truth_file)),
+        params(with) {
     const io::ViewSpec& view = spec.views[0];
     Image2D image = io::read_image2d(view.image);
     // The phantom writes its pixel pitch; without it the detector cannot size the wire.
@@ -353,6 +355,29 @@ TEST(PhantomCaseSpacing, ARingOffItsPlaceBetweenItsNeighboursIsNotObserved) {
   EXPECT_NE(told.obs[3].reason.find("off its place between stents 2 and 4"), std::string::npos) << "reason: " << told.obs[3].reason;
   EXPECT_TRUE(told.obs[2].observed) << told.obs[2].reason;
   EXPECT_TRUE(told.obs[4].observed) << told.obs[4].reason;
+}
+
+// Tube seed 5's ring 1: its own search slid 11.7 px onto its neighbours' wire, and the fit
+// was refused (89 % on its own wire). Fitted anew where rings 0 and 2 and the device's
+// spacing put it, it is observed at its truth: within 1 px (the figure; measured
+// 0.20 px) and 3 % on both diameters.
+TEST(PhantomCaseRefit, ARingThatSlidOntoItsNeighboursIsRefittedWhereTheyPutIt) {
+  const test::PhantomCaseId id{"tube", 5};
+  imaging::DetectionParams without;
+  without.refit_between_neighbours = false;
+  const DetectedCase before(id, {}, without), after(id);
+  ASSERT_FALSE(before.obs[1].observed);
+  EXPECT_NE(before.obs[1].reason.find("does not fit the wire"), std::string::npos) << before.obs[1].reason;
+  ASSERT_TRUE(after.obs[1].observed) << after.obs[1].reason;
+  const auto& ts = after.truth.stents[1];
+  const test::ProjectedStentTruth t =
+      test::project_stent_truth(after.camera, ts.points_mm, ts.barycenter_mm, ts.axis, after.params.end_band_fraction);
+  EXPECT_LE((after.obs[1].barycenter_px - t.barycenter_px).norm(), 1.0);
+  EXPECT_LE(std::abs(after.obs[1].proximal_diameter_px / t.proximal_px - 1.0), 0.03);
+  EXPECT_LE(std::abs(after.obs[1].distal_diameter_px / t.distal_px - 1.0), 0.03);
+  // Its neighbours stay observed.
+  EXPECT_TRUE(after.obs[0].observed) << after.obs[0].reason;
+  EXPECT_TRUE(after.obs[2].observed) << after.obs[2].reason;
 }
 
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
