@@ -194,9 +194,12 @@ std::string check_against_device(const StentObservation& obs, const ExpectedSten
                                  double sin_tilt, double wire_px, double lumen_radius_mm) {
   const double d_px = expected.diameter_mm * px_per_mm;
   // The wall holds a deployed stent: it is no wider than the lumen (oversized, it takes the
-  // lumen's diameter), so the bound is the smaller of the two.
+  // lumen's diameter), so the bound is the smaller of the two. Both bounds scale with it: a
+  // self-expanding ring opens until the wall holds it, so in a lumen narrower than the stent
+  // it is narrower too (tube seeds 3 and 4: distal rings pressed into the iliac, truth d_d
+  // 0.60 and 0.57 × the unloaded diameter).
   const double held_px = lumen_radius_mm > 0.0 ? std::min(d_px, 2.0 * lumen_radius_mm * px_per_mm) : d_px;
-  const double hi = 1.1 * held_px + wire_px, lo = 0.6 * d_px;
+  const double hi = 1.1 * held_px + wire_px, lo = 0.6 * held_px;
   for (const bool distal : {false, true}) {
     const double d = distal ? obs.distal_diameter_px : obs.proximal_diameter_px;
     if (d > hi || d < lo)

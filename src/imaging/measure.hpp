@@ -59,13 +59,14 @@ double end_width(const std::vector<Vec2>& points, const Vec2& axis, double end_b
 /// consistent with `expected`, else why not (the wrong wires were given to it, or some of its
 /// own are missing). Apparent diameters (wire centre to wire centre): at most 1.1 × the
 /// unloaded diameter × `px_per_mm` + one wire width (a deployed stent is not wider than
-/// unloaded; ±2 % of perspective across its own depth) and at least 0.6 × it (oversizing is
-/// 10–30 %: a ring squeezed to 60 % is not deployed). Hull extent along the axis: at most
+/// unloaded; ±2 % of perspective across its own depth) and at least 0.6 × it (a ring
+/// squeezed to 60 % of what holds it is not deployed). Hull extent along the axis: at most
 /// (strut · cos α + D · sin α) × `px_per_mm` × 1.1 + two wire widths, α the tilt
 /// (`sin_tilt`), strut = sqrt(h² + (πD/8)²), the longest a Z strut of a ring with ≥ 4 peaks
 /// can be — the height a radially compressed ring grows to. With `lumen_radius_mm` > 0 (the
-/// widest lumen over the stent, mm) the upper diameter bound uses min(D, 2 · lumen radius):
-/// the wall holds the deployed stent.
+/// widest lumen over the stent, mm) both diameter bounds use min(D, 2 · lumen radius): the
+/// wall holds the deployed stent, and a self-expanding ring opens until it does (the
+/// phantoms' tube rings pressed into the iliac reach 0.57 × D).
 std::string check_against_device(const StentObservation& obs, const ExpectedStent& expected, double px_per_mm,
                                  double sin_tilt, double wire_px, double lumen_radius_mm = 0.0);
 

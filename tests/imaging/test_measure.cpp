@@ -76,3 +76,32 @@ TEST(EndWidth, ATiltedRingsBandHoldsItsWholeApexEllipse) {
   // to the 1° sampling of θ there (20 · |cos θ| · 1° ≈ 0.07).
   EXPECT_NEAR(end_width(pts, Vec2::UnitY(), 0.2, false, 0.0), 20.0 * std::sqrt(0.96), 0.1);
 }
+
+// The device check's diameter bounds: 0.6–1.1 × the diameter that holds the ring (the
+// unloaded one, or the lumen's where that is narrower) × px/mm, + a wire on the upper one.
+TEST(CheckAgainstDevice, DiameterBoundsFollowTheLumenThatHoldsTheRing) {
+  ExpectedStent st;
+  st.diameter_mm = 26.0;
+  st.height_mm = 10.0;
+  const double ppm = 5.0, wire_px = 2.0;
+  auto with = [&](double d_px) {
+    StentObservation o;
+    o.proximal_diameter_px = o.distal_diameter_px = d_px;
+    o.barycenter_px = Vec2(100, 100);
+    o.axis_direction_px = Vec2::UnitY();
+    o.hull_px = {{100 - 0.5 * d_px, 80}, {100 + 0.5 * d_px, 80}, {100 + 0.5 * d_px, 120}, {100 - 0.5 * d_px, 120}};
+    return o;
+  };
+  // Unloaded 26 mm = 130 px: 78..145 px with no lumen known.
+  EXPECT_EQ(check_against_device(with(100.0), st, ppm, 0.0, wire_px), "");
+  EXPECT_NE(check_against_device(with(75.0), st, ppm, 0.0, wire_px), "");
+  EXPECT_NE(check_against_device(with(146.0), st, ppm, 0.0, wire_px), "");
+  // In a 16 mm lumen (radius 8: 80 px) the ring is held at 80 px: 48..90 px. A ring pressed
+  // into the iliac (the phantoms' tube s4: 0.57 × unloaded = 74 px) is a deployed ring there.
+  EXPECT_EQ(check_against_device(with(74.0), st, ppm, 0.0, wire_px, 8.0), "");
+  EXPECT_NE(check_against_device(with(47.0), st, ppm, 0.0, wire_px, 8.0), "");
+  EXPECT_NE(check_against_device(with(91.0), st, ppm, 0.0, wire_px, 8.0), "");
+  // A lumen wider than the stent does not widen the bounds.
+  EXPECT_NE(check_against_device(with(146.0), st, ppm, 0.0, wire_px, 20.0), "");
+  EXPECT_NE(check_against_device(with(75.0), st, ppm, 0.0, wire_px, 20.0), "");
+}

@@ -144,8 +144,8 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
     if (o.stent_index != static_cast<int>(i)) f.wrong_index.push_back(stent_name(i));
     if (!o.observed) {
       if (std::getenv("EVAR_CASE_DEBUG"))
-        std::printf("  stent %zu: not observed, truth (%.1f %.1f): %s\n", i, truth2d[i].barycenter_px.x(),
-                    truth2d[i].barycenter_px.y(), o.reason.c_str());
+        std::printf("  stent %zu: not observed, truth (%.1f %.1f) d_p %.1f d_d %.1f px: %s\n", i, truth2d[i].barycenter_px.x(),
+                    truth2d[i].barycenter_px.y(), truth2d[i].proximal_px, truth2d[i].distal_px, o.reason.c_str());
       if (o.reason.empty()) f.unreasoned.push_back(stent_name(i));
       ++f.reasons[reason_kind(o.reason)];
       continue;
