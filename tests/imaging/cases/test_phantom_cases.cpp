@@ -312,6 +312,18 @@ TEST_P(PhantomCaseDetection, DISABLED_EveryStentIsObserved) {
   EXPECT_LE(f.stents - f.observed, allowed);
 }
 
+// Every stent found, where the device has one branch (tube, fenestrated): since session 5
+// (rings refitted between their neighbours, the device check's lumen-held lower bound) no
+// stent of theirs is left, on seeds 1–7. Bifurcated devices: the test above, disabled.
+TEST_P(PhantomCaseDetection, EveryStentOfASingleBranchDeviceIsObserved) {
+  const test::PhantomCaseId& id = GetParam();
+  const io::CaseSpec spec = io::load_case(id.case_json());
+  if (io::read_device(spec.device_file).branches.size() > 1) GTEST_SKIP() << "a bifurcated device: its legs are not observed yet";
+  const CaseFigures f = evaluate(id);
+  std::printf("%s\n", f.row.c_str());
+  EXPECT_EQ(f.observed, f.stents);
+}
+
 // Low dose, seed 2: the main body's wire fits as well one stent proximal of its place (the
 // chain scan's best is there, 0.12 px² ahead). Its proximal ring's 4 radio-opaque markers
 // settle it: the main body is observed where it is (the safety test above checks the place
