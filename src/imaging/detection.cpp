@@ -224,7 +224,11 @@ void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, c
         const SpacingPlace place = place_between(ctx, fits, b, k, trusted);
         if (!place.known || place.neighbours <= tried_with[i]) continue;
         tried_with[i] = place.neighbours;
-        RingFit refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px);
+        // The wire of the trusted rings and of other branches' rings is not its own; a refused
+        // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
+        std::vector<char> takes_wire(fits.size(), 0);
+        for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch;
+        RingFit refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire);
         std::string why = refit.fitted ? ring_status(refit, params) : refit.reason;
         const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
         if (why.empty() && std::abs(off_mm) > params.spacing_slack_mm)

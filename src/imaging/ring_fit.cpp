@@ -963,9 +963,9 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
 
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
-                      int path_index, const Vec3& center_mm, double hold, double near_px) {
-  require(i < fits.size() && fits.size() == ctx.stents.size(), "refit_ring_at: stent ", i, " of ", fits.size(),
-          " fits for a device of ", ctx.stents.size(), " stents");
+                      int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire) {
+  require(i < fits.size() && fits.size() == ctx.stents.size() && takes_wire.size() == fits.size(), "refit_ring_at: stent ", i,
+          " of ", fits.size(), " fits (", takes_wire.size(), " flags) for a device of ", ctx.stents.size(), " stents");
   RingFit fit;
   RingSetup s;
   fit.reason = set_up(ctx, i, path_index, project_px(ctx.projection, center_mm), hold, s);
@@ -973,7 +973,7 @@ RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std
   fit.fitted = true;
   std::vector<std::vector<Vec2>> others(fits.size());
   for (std::size_t j = 0; j < fits.size(); ++j)
-    if (j != i && fits[j].fitted) others[j] = fits[j].curve_px;
+    if (j != i && fits[j].fitted && takes_wire[j]) others[j] = fits[j].curve_px;
   std::vector<char> taken(map.wire.size(), 0);
   const NearSets near(map, others, near_px);
   near.apply(taken, i, [](std::size_t) { return true; }, 1);
