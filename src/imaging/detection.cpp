@@ -228,15 +228,29 @@ void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, c
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
         std::vector<char> takes_wire(fits.size(), 0);
         for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch;
-        RingFit refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire);
-        std::string why = refit.fitted ? ring_status(refit, params) : refit.reason;
-        const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
-        if (why.empty() && std::abs(off_mm) > params.spacing_slack_mm)
-          why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours");
-        log::debug("ring fit: stent ", i, " refitted between its neighbours: cost ", fixed(refit.cost, 2), " px², ",
-                   fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ", fixed(off_mm, 2), " mm off its place, centre (",
-                   fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ") px",
-                   why.empty() ? ": observed" : ": ", why);
+        // On the wire map, then (`refit_on_faint_wire`) on every pixel above the hysteresis'
+        // low threshold, connected to a strong one or not, straight or not: low dose loses
+        // faint struts from the map, and the line filter strings struts of neighbouring rings
+        // seen obliquely into a "line". Noise and clutter are there too, so only a close fit.
+        RingFit refit;
+        std::string why;
+        for (const double faint : {0.0, params.refit_on_faint_wire ? map.low_threshold : 0.0}) {
+          if (faint == 0.0 && !why.empty()) break;  // no faint attempt
+          refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire, faint);
+          why = refit.fitted ? ring_status(refit, params) : refit.reason;
+          const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
+          if (why.empty() && std::abs(off_mm) > params.spacing_slack_mm)
+            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours");
+          if (why.empty() && faint > 0.0 &&
+              !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
+            why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
+                      fixed(params.max_ring_cost_px2, 2), " px²");
+          log::debug("ring fit: stent ", i, " refitted between its neighbours", faint > 0.0 ? " on the faint wire too" : "",
+                     ": cost ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",
+                     fixed(off_mm, 2), " mm off its place, centre (", fixed(refit.center_px.x(), 1), " ",
+                     fixed(refit.center_px.y(), 1), ") px", why.empty() ? ": observed" : ": ", why);
+          if (why.empty()) break;
+        }
         if (!why.empty()) continue;
         fits[i] = std::move(refit);
         status[i].clear();

@@ -127,6 +127,12 @@ struct DetectionParams {
   /// On the phantoms the refused main rings were mostly fits slid 4–28 px onto a neighbour's
   /// wire or part of their own struts; refitted so, 12 of them came out within 0.82 px.
   bool refit_between_neighbours = true;
+  /// ... and, where that refit is refused, once more on every pixel above the hysteresis'
+  /// low threshold (connected to a strong one or not, straight or not), trusted only where
+  /// it fits closely (max_ring_cost_px2): low dose loses faint struts from the wire map, and
+  /// the line filter strings struts of neighbouring rings seen obliquely into one "line".
+  /// On the phantoms: 8 more rings, every one within 0.5 px (oblique s2, s3; low dose).
+  bool refit_on_faint_wire = true;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

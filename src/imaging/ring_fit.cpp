@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <cstdlib>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -31,8 +32,10 @@ using Params = std::array<double, kParams>;
 // Distance (px) to the nearest wire pixel over the band's box; `far` outside it.
 class WireDistance {
 public:
-  /// Over the band's box, or over `window` (u0, v0, u1, v1 inclusive) within it.
-  WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr, const std::array<int, 4>* window = nullptr)
+  /// Over the band's box, or over `window` (u0, v0, u1, v1 inclusive) within it; with
+  /// `faint_vesselness` > 0, band pixels whose vesselness reaches it are wire too.
+  WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr, const std::array<int, 4>* window = nullptr,
+               double faint_vesselness = 0.0)
       : u0_(map.roi_u0), v0_(map.roi_v0) {
     w_ = map.roi_width;
     h_ = map.roi_height;
@@ -49,7 +52,8 @@ public:
     for (int y = 0; y < h_; ++y)
       for (int x = 0; x < w_; ++x) {
         const std::size_t g = static_cast<std::size_t>(u0_ + x) + static_cast<std::size_t>(map.width) * (v0_ + y);
-        if (map.wire[g] && !(excluded && (*excluded)[g])) src.at<unsigned char>(y, x) = 0;
+        const bool wire = map.wire[g] || (faint_vesselness > 0.0 && map.band[g] && map.vesselness[g] >= faint_vesselness);
+        if (wire && !(excluded && (*excluded)[g])) src.at<unsigned char>(y, x) = 0;
       }
     cv::Mat dst;
     cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
@@ -963,7 +967,8 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
 
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
-                      int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire) {
+                      int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire,
+                      double faint_vesselness) {
   require(i < fits.size() && fits.size() == ctx.stents.size() && takes_wire.size() == fits.size(), "refit_ring_at: stent ", i,
           " of ", fits.size(), " fits (", takes_wire.size(), " flags) for a device of ", ctx.stents.size(), " stents");
   RingFit fit;
@@ -977,7 +982,7 @@ RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std
   std::vector<char> taken(map.wire.size(), 0);
   const NearSets near(map, others, near_px);
   near.apply(taken, i, [](std::size_t) { return true; }, 1);
-  const WireDistance rest(map, &taken, &s.window), all(map);
+  const WireDistance rest(map, &taken, &s.window, faint_vesselness), all(map, nullptr, nullptr, faint_vesselness);
   search(s, rest, nullptr);
   // Of its local optima, the one that leaves least of the free wire inside it unexplained
   // (as fit_rings chooses).

@@ -369,27 +369,49 @@ TEST(PhantomCaseSpacing, ARingOffItsPlaceBetweenItsNeighboursIsNotObserved) {
   EXPECT_TRUE(told.obs[4].observed) << told.obs[4].reason;
 }
 
+// The case detected with one of the detector's switches off.
+DetectedCase detected_without(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag) {
+  imaging::DetectionParams params;
+  params.*flag = false;
+  return DetectedCase(id, {}, params);
+}
+
+// Stent i of `dc` observed within the 1 px of its projected truth barycenter and 3 %
+// of its projected truth diameters.
+void expect_observed_at_truth(const DetectedCase& dc, std::size_t i) {
+  ASSERT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  const auto& ts = dc.truth.stents[i];
+  const test::ProjectedStentTruth t =
+      test::project_stent_truth(dc.camera, ts.points_mm, ts.barycenter_mm, ts.axis, dc.params.end_band_fraction);
+  EXPECT_LE((dc.obs[i].barycenter_px - t.barycenter_px).norm(), 1.0) << "stent " << i;
+  EXPECT_LE(std::abs(dc.obs[i].proximal_diameter_px / t.proximal_px - 1.0), 0.03) << "stent " << i;
+  EXPECT_LE(std::abs(dc.obs[i].distal_diameter_px / t.distal_px - 1.0), 0.03) << "stent " << i;
+}
+
 // Tube seed 5's ring 1: its own search slid 11.7 px onto its neighbours' wire, and the fit
 // was refused (89 % on its own wire). Fitted anew where rings 0 and 2 and the device's
 // spacing put it, it is observed at its truth: within 1 px (the figure; measured
 // 0.20 px) and 3 % on both diameters.
 TEST(PhantomCaseRefit, ARingThatSlidOntoItsNeighboursIsRefittedWhereTheyPutIt) {
   const test::PhantomCaseId id{"tube", 5};
-  imaging::DetectionParams without;
-  without.refit_between_neighbours = false;
-  const DetectedCase before(id, {}, without), after(id);
+  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_between_neighbours), after(id);
   ASSERT_FALSE(before.obs[1].observed);
   EXPECT_NE(before.obs[1].reason.find("does not fit the wire"), std::string::npos) << before.obs[1].reason;
-  ASSERT_TRUE(after.obs[1].observed) << after.obs[1].reason;
-  const auto& ts = after.truth.stents[1];
-  const test::ProjectedStentTruth t =
-      test::project_stent_truth(after.camera, ts.points_mm, ts.barycenter_mm, ts.axis, after.params.end_band_fraction);
-  EXPECT_LE((after.obs[1].barycenter_px - t.barycenter_px).norm(), 1.0);
-  EXPECT_LE(std::abs(after.obs[1].proximal_diameter_px / t.proximal_px - 1.0), 0.03);
-  EXPECT_LE(std::abs(after.obs[1].distal_diameter_px / t.distal_px - 1.0), 0.03);
+  expect_observed_at_truth(after, 1);
   // Its neighbours stay observed.
   EXPECT_TRUE(after.obs[0].observed) << after.obs[0].reason;
   EXPECT_TRUE(after.obs[2].observed) << after.obs[2].reason;
+}
+
+// Oblique seed 2's main ring 3: refitted where rings 2 and 4 put it, it lies on its truth
+// but only 86 % of its model on the wire map (faint struts left out). On every pixel above
+// the hysteresis' low threshold it fits closely (0.02 px²) and is observed at its truth:
+// within 1 px (measured 0.50 px) and 3 % on both diameters.
+TEST(PhantomCaseRefit, ARingWhoseFaintStrutsTheWireMapLostIsRefittedOnThem) {
+  const test::PhantomCaseId id{"oblique", 2};
+  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_on_faint_wire), after(id);
+  ASSERT_FALSE(before.obs[3].observed) << "observed without its faint wire too";
+  expect_observed_at_truth(after, 3);
 }
 
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
