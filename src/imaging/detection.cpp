@@ -347,7 +347,26 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     // Likewise its hull, axis and end widths are the model's projected wire's, measured as
     // the truth's would be (end_width: wire centre to wire centre): the pixels' own hull
     // also holds the wire of the rings crossing it.
-    if (r.model_fits && r.model_curve_px.size() >= 3) {
+    // A looser fit (a ring the rigid model follows less closely: a flare, a pleat) gives
+    // the measures only where its model spans the ring's own wire at both ends (end widths
+    // at least the hull's): a model left narrower than the wire it sits on, held by a bound
+    // or on one side of a wider ring, has its centre pulled to that side (measured on
+    // fenestrated s3 rings 4–5, s5 ring 5: 1.4–2.6 px off, d 3–10 % narrow, where the
+    // hull was within 1.4 px and 1.5 %), while a model wider than the pixels' hull has
+    // wire the assignment missed (oblique s6 ring 2, a flare into the sac: model 0.6 px
+    // and 2.3 %, hull 2.1 px and 3.9 %).
+    const bool has_model = r.model_curve_px.size() >= 3;
+    const double model_dp =
+        has_model ? end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt) : 0.0;
+    const double model_dd =
+        has_model ? end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt) : 0.0;
+    const bool spans = model_dp >= o.proximal_diameter_px && model_dd >= o.distal_diameter_px;
+    if (has_model)
+      log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
+                 ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
+                 fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
+                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : "hull");
+    if (has_model && (r.model_fits || spans)) {
       StentObservation m;
       measure_stent(r.model_curve_px, std::vector<double>(r.model_curve_px.size(), 1.0), r.axis_prior_px, 0.0,
                     params.end_band_fraction, r.sin_tilt, m);
@@ -357,8 +376,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       o.axis_direction_px = r.axis_prior_px;
       o.proximal_center_px = m.proximal_center_px;
       o.distal_center_px = m.distal_center_px;
-      o.proximal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
-      o.distal_diameter_px = end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+      o.proximal_diameter_px = model_dp;
+      o.distal_diameter_px = model_dd;
       o.barycenter_px = r.center_px;
       o.model_wire_px = r.model_curve_px;
     }

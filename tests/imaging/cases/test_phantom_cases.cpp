@@ -235,14 +235,17 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
   for (const Vec2& q : detected) {
     bool on_a_marker = false;
     double best = std::numeric_limits<double>::infinity();
+    Vec2 nearest = Vec2::Zero();
     for (std::size_t k = 0; k < truth_markers.size(); ++k) {
       const double d = (q - truth_markers[k]).norm();
+      if (d < best) nearest = truth_markers[k];
       best = std::min(best, d);
       on_a_marker = on_a_marker || d <= std::max(1.0, truth_marker_radius_px[k]);
     }
     f.markers_false += !on_a_marker;
-    if (std::getenv("EVAR_CASE_DEBUG") && best > 1.0)
-      std::printf("  marker at (%.1f %.1f): %.2f px from the nearest truth marker%s\n", q.x(), q.y(), best,
+    if (std::getenv("EVAR_CASE_DEBUG") && best > 0.6)
+      std::printf("  marker at (%.2f %.2f): %.2f px from the nearest truth marker (%.2f %.2f)%s\n", q.x(), q.y(), best,
+                  nearest.x(), nearest.y(),
                   on_a_marker ? "" : " (false: on no marker)");
   }
 
