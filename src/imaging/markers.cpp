@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -130,21 +131,28 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
     }
     if (!dup && (c.round || paired)) peaks.push_back(&c);
   }
+  std::vector<std::pair<int, int>> window;  // the centroid's pixels, reused
   for (const Candidate* c : peaks) {
-    // Sub-pixel centre: darkness-weighted centroid above the annulus background, twice
-    // (the second pass re-centres the window on the first estimate). Pixels nearer to
-    // another peak belong to that marker (overlapping blobs are split at the bisector).
+    // Sub-pixel centre: darkness-weighted centroid above half the blob's height over the
+    // annulus background (its upper half, the disk's own symmetric core), twice (the
+    // second pass re-centres the window on the first estimate). Above the background alone,
+    // the window's share of a dark band behind the marker (a vertebra's end plate) or of a
+    // wire passing by weighed as much as the disk's rim and pulled the centre towards them
+    // (fenestrated s7: 1.18 px off). The blob's height is its darkest 3 × 3 mean (one noisy
+    // pixel does not set it). Pixels nearer to another peak belong to that marker
+    // (overlapping blobs are split at the bisector).
     double cu = c->u, cvv = c->v;
     for (int pass = 0; pass < 2; ++pass) {
       const double rw = 1.5 * c->radius_px;
       const double bg = annulus_median(dark, cu, cvv, rw, rw + std::max(2.0, c->radius_px));
-      double sw = 0.0, su = 0.0, sv = 0.0;
       const int R = static_cast<int>(std::ceil(rw));
       const int iu = static_cast<int>(std::lround(cu)), iv = static_cast<int>(std::lround(cvv));
+      window.clear();
+      double peak = bg;
       for (int dv = -R; dv <= R; ++dv)
         for (int du = -R; du <= R; ++du) {
           const int u = iu + du, v = iv + dv;
-          if (u < 0 || v < 0 || u >= dark.cols || v >= dark.rows) continue;
+          if (u < 1 || v < 1 || u + 1 >= dark.cols || v + 1 >= dark.rows) continue;
           const double d2 = (u - cu) * (u - cu) + (v - cvv) * (v - cvv);
           if (d2 > rw * rw) continue;
           bool other = false;
@@ -152,11 +160,20 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
             other = other || (q != c && (u - q->u) * (u - q->u) + (v - q->v) * (v - q->v) <
                                             (u - c->u) * (u - c->u) + (v - c->v) * (v - c->v));
           if (other) continue;
-          const double w = std::max(0.0, dark.at<float>(v, u) - bg);
-          sw += w;
-          su += w * u;
-          sv += w * v;
+          double mean3 = 0.0;
+          for (int a = -1; a <= 1; ++a)
+            for (int b = -1; b <= 1; ++b) mean3 += dark.at<float>(v + a, u + b);
+          peak = std::max(peak, mean3 / 9.0);
+          window.push_back({u, v});
         }
+      const double level = bg + 0.5 * (peak - bg);
+      double sw = 0.0, su = 0.0, sv = 0.0;
+      for (const auto& [u, v] : window) {
+        const double w = std::max(0.0, dark.at<float>(v, u) - level);
+        sw += w;
+        su += w * u;
+        sv += w * v;
+      }
       if (sw <= 0.0) break;
       cu = su / sw;
       cvv = sv / sw;

@@ -273,6 +273,31 @@ TEST(DetectStents, MarkersAreFoundToSubPixelAndGivenToTheirStent) {
   }
 }
 
+// A marker seen over a dark band (a vertebra's end plate crossing the graft, fenestrated
+// phantom s7): the band's share of the centroid window weighed like the disk's rim and
+// pulled the centre 1.18 px towards the band's middle. The band: Gaussian profile across
+// the image, σ = 4 px, absorbing half the background at its middle, centred 2 px above the
+// marker. The centre is taken over the disk's upper half (above half its height over the
+// local background), which the band (contrast ≤ 0.5 × the marker's 0.6 over the window,
+// varying ≤ 0.15 across it) does not reach: it must stay within the band-free bound above.
+TEST(DetectStents, AMarkerOverADarkBandKeepsItsCentre) {
+  const double spacing = 17.0;
+  Scene sc = tube_scene(3, spacing);
+  const Vec2 truth = sc.stents[0].center_px + Vec2(-21.3, 4.6);
+  sc.stents[0].markers_px = {truth};
+  const DetectionContext ctx = tube_context(sc, spacing);
+  Image2D img = render(sc);
+  const double band_v = truth.y() - 2.0, band_sigma = 4.0;
+  for (int v = 0; v < img.height; ++v) {
+    const float k = static_cast<float>(1.0 - 0.5 * std::exp(-0.5 * std::pow((v - band_v) / band_sigma, 2)));
+    for (int u = 0; u < img.width; ++u) img.pixels[static_cast<std::size_t>(v) * img.width + u] *= k;
+  }
+  const auto obs = detect(img, ctx);
+  ASSERT_TRUE(obs[0].observed) << obs[0].reason;
+  ASSERT_EQ(obs[0].markers_px.size(), 1u);
+  EXPECT_LT((obs[0].markers_px[0] - truth).norm(), 0.75);
+}
+
 TEST(DetectStents, RejectsBadInputClearly) {
   const Scene sc = tube_scene(2, 17.0);
   const DetectionContext ctx = tube_context(sc, 17.0);
