@@ -227,6 +227,17 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
     });
   }
+  // Under another branch's rings the ring's pixels are cut to its model (above), so their
+  // hull cannot check a loose model's measures: only a close fit is trusted there
+  // (bifurcated-20 s9's distal ring, where the legs' gates open: 109 px wide in truth,
+  // fitted at 0.74 px² and at its unloaded radius, model and cut hull 98–101 px, 7–10 %
+  // narrow, its centre within 0.7 px: only the diameters show it).
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (fits[i].fitted && ctx.stents[i].branch == 0 && under_other_branch[i] && status[i].empty() &&
+        !(fits[i].cost <= params.max_ring_cost_px2 && fits[i].on_own_wire >= params.min_ring_on_wire_for_center))
+      status[i] = cat("under the other branches' rings its ring model does not fit closely: ", fixed(fits[i].cost, 2),
+                      " px², expected <= ", fixed(params.max_ring_cost_px2, 2),
+                      " px² (its wire there is cut to the model, which nothing else checks)");
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
