@@ -115,6 +115,8 @@ struct DetectionParams {
   /// wire within the 2–3 px wire band all along; on the fixture seeds 1–3 the fits found
   /// 2–5 px off cost ≥ 0.24 px², the right ones ≤ 0.2 — but at seed 6 two fits 4.6–5.6 px
   /// off cost 0.13–0.16, which spacing_slack_mm catches) and this fraction on its own wire.
+  /// A looser fit gives the measures too where its model is at least as wide at both ends as
+  /// the hull of its wire pixels (docs/imaging.md, "Measures from the model").
   double max_ring_cost_px2 = 0.2;
   /// A ring's fitted centre may sit this far (mm, along the axis) off the place its two
   /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
@@ -135,7 +137,7 @@ struct StentObservation {
   bool observed = false;
   std::string reason;               ///< "" when observed
   std::vector<Vec2> hull_px;        ///< convex hull of the wire pixels, counter-clockwise
-  /// 2D barycenter. Where a ring model fits the wire closely (model_wire_px not empty): the
+  /// 2D barycenter. Where a ring model gives the measures (model_wire_px not empty): the
   /// projection of the fitted model's barycenter (its wire centroid), which is what Stage 1
   /// needs. Else the area centroid of the hull polygon (the method's definition), which
   /// deviates from the projected wire centroid by the hull's asymmetry: a rotated Z-ring's
@@ -149,7 +151,8 @@ struct StentObservation {
   Vec2 distal_center_px = Vec2::Zero();
   std::vector<Vec2> wire_pixels_px;   ///< centres of its wire-map pixels
   /// The fitted ring model's projected wire (ring_fit.hpp), in wire order, where the model
-  /// fits closely enough to give the barycenter, hull and diameters; empty otherwise (then
+  /// gives the barycenter, hull and diameters (a close fit, or a looser one spanning the
+  /// ring's wire, DetectionParams::max_ring_cost_px2); empty otherwise (then
   /// they come from the wire pixels' hull, the method's definition).
   std::vector<Vec2> model_wire_px;
   std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it
