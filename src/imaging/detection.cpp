@@ -154,6 +154,35 @@ std::string ring_status(const RingFit& f, const DetectionParams& params) {
   return "";
 }
 
+// The graft holds its rings at the device's spacing (deployed truth: 12.33–12.61 mm for
+// 12.5 mm sewn): a ring fitted along its axis off the middle between its two trusted
+// neighbours' fits by more than spacing_slack_mm sits on part of its struts or on a
+// neighbour's (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px
+// off). Each ring is judged against its neighbours as they stood before (no cascade within
+// one call). Sets the status of those rings; returns how many.
+int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& fits, const DetectionParams& params,
+                       std::vector<std::string>& status) {
+  const std::vector<std::string> before = status;
+  int refused = 0;
+  for (const BranchContext& b : ctx.branches)
+    for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
+      const std::size_t p = static_cast<std::size_t>(b.stents[k - 1]), i = static_cast<std::size_t>(b.stents[k]),
+                        q = static_cast<std::size_t>(b.stents[k + 1]);
+      if (!fits[i].fitted || !before[i].empty() || !fits[p].fitted || !before[p].empty() || !fits[q].fitted || !before[q].empty()) continue;
+      const double s_prev = branch_position_mm(ctx.stents[i]) - branch_position_mm(ctx.stents[p]),
+                   s_next = branch_position_mm(ctx.stents[q]) - branch_position_mm(ctx.stents[i]);
+      const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
+      const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
+      const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
+      if (std::abs(shift_mm) <= params.spacing_slack_mm) continue;
+      status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
+                      b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
+                      fixed(params.spacing_slack_mm, 2), " mm)");
+      ++refused;
+    }
+  return refused;
+}
+
 // Where ring k of branch b belongs by its trusted neighbours' fits (`trusted`, per stent)
 // and the device's spacing (branch_position_mm): between the neighbours on both sides, or
 // a spacing on from a neighbour on one side along the chain's direction there (that
@@ -201,11 +230,13 @@ SpacingPlace place_between(const DetectionContext& ctx, const std::vector<RingFi
 // neighbours is fitted anew where they and the device's spacing put it, held within
 // kHold × its height (refit_ring_at), and observed if that fit passes every check the first
 // one had to, its spacing included. Repeated while rings are rescued: a rescued ring places
-// the next. Legs of bifurcated devices are not (their rings are not trusted).
+// the next. Legs of bifurcated devices are not (their rings are not trusted). Returns how
+// many rings it rescued.
 // Why: most refused main rings were not rings the model cannot follow but fits that slid
 // 4–28 px onto a neighbour's wire or part of their struts (measured on seeds 1–7).
-void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
-                              double near_px, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                             double near_px, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+  int rescued = 0;
   constexpr double kHold = 0.2;
   std::vector<char> trusted(fits.size(), 0);
   std::vector<int> tried_with(fits.size(), 0);  // trusted neighbours at the last attempt (tried again with more)
@@ -224,6 +255,7 @@ void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, c
         const SpacingPlace place = place_between(ctx, fits, b, k, trusted);
         if (!place.known || place.neighbours <= tried_with[i]) continue;
         tried_with[i] = place.neighbours;
+        const bool first_fit_close = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
         // The wire of the trusted rings and of other branches' rings is not its own; a refused
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
         std::vector<char> takes_wire(fits.size(), 0);
@@ -239,8 +271,14 @@ void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, c
           refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire, faint);
           why = refit.fitted ? ring_status(refit, params) : refit.reason;
           const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
-          if (why.empty() && std::abs(off_mm) > params.spacing_slack_mm)
-            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours");
+          // A first fit that fitted closely but off its place, and a refit that fits closely
+          // too: two places on its wire. Only the refit well inside the slack is trusted
+          // (bifurcated-20 s9 ring 4: 0.13 px² 3.2 px proximal, refitted 0.06 px² 0.74 mm
+          // off its place, 3.0 px distal of its truth).
+          const double slack = first_fit_close ? 0.5 * params.spacing_slack_mm : params.spacing_slack_mm;
+          if (why.empty() && std::abs(off_mm) > slack)
+            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
+                      first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
           if (why.empty() && faint > 0.0 &&
               !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
@@ -256,9 +294,11 @@ void refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, c
         status[i].clear();
         trusted[i] = 1;
         changed = true;
+        ++rescued;
       }
     }
   }
+  return rescued;
 }
 
 // Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
@@ -273,27 +313,14 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (fits[i].fitted) status[i] = ring_status(fits[i], params);
-  // The graft holds its rings at the device's spacing (deployed truth: 12.33–12.61 mm for
-  // 12.5 mm sewn): a ring fitted along its axis off the middle between its two neighbours'
-  // fits by more than spacing_slack_mm sits on part of its struts or on a neighbour's
-  // (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px off).
-  const std::vector<std::string> before = status;
-  for (const BranchContext& b : ctx.branches)
-    for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
-      const std::size_t p = static_cast<std::size_t>(b.stents[k - 1]), i = static_cast<std::size_t>(b.stents[k]),
-                        q = static_cast<std::size_t>(b.stents[k + 1]);
-      if (!fits[i].fitted || !before[i].empty() || !fits[p].fitted || !before[p].empty() || !fits[q].fitted || !before[q].empty()) continue;
-      const double s_prev = branch_position_mm(ctx.stents[i]) - branch_position_mm(ctx.stents[p]),
-                   s_next = branch_position_mm(ctx.stents[q]) - branch_position_mm(ctx.stents[i]);
-      const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
-      const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
-      const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
-      if (std::abs(shift_mm) > params.spacing_slack_mm)
-        status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
-                        b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
-                        fixed(params.spacing_slack_mm, 2), " mm)");
-    }
-  if (params.refit_between_neighbours) refit_between_neighbours(map, ctx, params, near_px, fits, status);
+  // A ring off its place between its neighbours is refused; one refused for its fit is refitted
+  // where its trusted neighbours put it; a ring rescued so may show its neighbour off its
+  // place (bifurcated-20 s9: ring 4 fitted 0.13 px², 3.2 px off, beside ring 3 refused until
+  // refitted), which is then refitted too. Three rounds at most.
+  refuse_off_spacing(ctx, fits, params, status);
+  for (int round = 0; round < 3 && params.refit_between_neighbours; ++round)
+    if (refit_between_neighbours(map, ctx, params, near_px, fits, status) == 0 || refuse_off_spacing(ctx, fits, params, status) == 0)
+      break;
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
