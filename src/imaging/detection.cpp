@@ -230,12 +230,14 @@ SpacingPlace place_between(const DetectionContext& ctx, const std::vector<RingFi
 // neighbours is fitted anew where they and the device's spacing put it, held within
 // kHold × its height (refit_ring_at), and observed if that fit passes every check the first
 // one had to, its spacing included. Repeated while rings are rescued: a rescued ring places
-// the next. Legs of bifurcated devices are not (their rings are not trusted). Returns how
-// many rings it rescued.
+// the next. Legs of bifurcated devices are not (their rings are not trusted). Rings with
+// `needs_close_fit` (under another branch's rings) must fit closely. Returns how many rings
+// it rescued.
 // Why: most refused main rings were not rings the model cannot follow but fits that slid
 // 4–28 px onto a neighbour's wire or part of their struts (measured on seeds 1–7).
 int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
-                             double near_px, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+                             double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
+                             std::vector<std::string>& status) {
   int rescued = 0;
   constexpr double kHold = 0.2;
   std::vector<char> trusted(fits.size(), 0);
@@ -279,7 +281,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty() && std::abs(off_mm) > slack)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          if (why.empty() && faint > 0.0 &&
+          if (why.empty() && (faint > 0.0 || needs_close_fit[i]) &&
               !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
                       fixed(params.max_ring_cost_px2, 2), " px²");
@@ -313,13 +315,41 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (fits[i].fitted) status[i] = ring_status(fits[i], params);
+  // Which rings have another branch's rings over them (a leg's gate inside the main body's
+  // distal rings).
+  std::vector<Eigen::AlignedBox2d> box(fits.size());
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    for (const Vec2& q : fits[i].curve_px) box[i].extend(q);
+  // The legs' gates begin inside the main body's distal ring, whatever their fits say.
+  std::vector<char> under_other_branch(fits.size(), 0);
+  if (ctx.branches.size() > 1 && !ctx.branches[0].stents.empty())
+    under_other_branch[static_cast<std::size_t>(ctx.branches[0].stents.back())] = 1;
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    for (std::size_t j = 0; j < fits.size(); ++j)
+      if (j != i && fits[i].fitted && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && box[i].intersects(box[j]))
+        under_other_branch[i] = 1;
+  // Under another branch's rings the ring's pixels are cut to its model (below), so their
+  // hull cannot check a loose model's measures: only a close fit is trusted there
+  // (bifurcated-20 s9's distal ring, where the legs' gates open: 109 px wide in truth,
+  // fitted at 0.74 px² and at its unloaded radius, model and cut hull 98–101 px, 7–10 %
+  // narrow, its centre within 0.7 px: only the diameters show it).
+  std::vector<char> needs_close_fit(fits.size(), 0);
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    needs_close_fit[i] = fits[i].fitted && ctx.stents[i].branch == 0 && under_other_branch[i];
+    if (needs_close_fit[i] && status[i].empty() &&
+        !(fits[i].cost <= params.max_ring_cost_px2 && fits[i].on_own_wire >= params.min_ring_on_wire_for_center))
+      status[i] = cat("under the other branches' rings its ring model does not fit closely: ", fixed(fits[i].cost, 2),
+                      " px², expected <= ", fixed(params.max_ring_cost_px2, 2),
+                      " px² (its wire there is cut to the model, which nothing else checks)");
+  }
   // A ring off its place between its neighbours is refused; one refused for its fit is refitted
   // where its trusted neighbours put it; a ring rescued so may show its neighbour off its
   // place (bifurcated-20 s9: ring 4 fitted 0.13 px², 3.2 px off, beside ring 3 refused until
   // refitted), which is then refitted too. Three rounds at most.
   refuse_off_spacing(ctx, fits, params, status);
   for (int round = 0; round < 3 && params.refit_between_neighbours; ++round)
-    if (refit_between_neighbours(map, ctx, params, near_px, fits, status) == 0 || refuse_off_spacing(ctx, fits, params, status) == 0)
+    if (refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status) == 0 ||
+        refuse_off_spacing(ctx, fits, params, status) == 0)
       break;
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
@@ -334,17 +364,6 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     }
   // Nor where another branch's rings lie over it (a leg's gate inside the main body's
   // distal rings): their wire is nearest to it where their own fits are off.
-  std::vector<Eigen::AlignedBox2d> box(fits.size());
-  for (std::size_t i = 0; i < fits.size(); ++i)
-    for (const Vec2& q : fits[i].curve_px) box[i].extend(q);
-  // The legs' gates begin inside the main body's distal ring, whatever their fits say.
-  std::vector<char> under_other_branch(fits.size(), 0);
-  if (ctx.branches.size() > 1 && !ctx.branches[0].stents.empty())
-    under_other_branch[static_cast<std::size_t>(ctx.branches[0].stents.back())] = 1;
-  for (std::size_t i = 0; i < fits.size(); ++i)
-    for (std::size_t j = 0; j < fits.size(); ++j)
-      if (j != i && fits[i].fitted && fits[j].fitted && ctx.stents[j].branch != ctx.stents[i].branch && box[i].intersects(box[j]))
-        under_other_branch[i] = 1;
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (under_other_branch[i]) grow[i] = 0.0;
   std::vector<std::vector<int>> ambiguous;
@@ -362,17 +381,6 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
     });
   }
-  // Under another branch's rings the ring's pixels are cut to its model (above), so their
-  // hull cannot check a loose model's measures: only a close fit is trusted there
-  // (bifurcated-20 s9's distal ring, where the legs' gates open: 109 px wide in truth,
-  // fitted at 0.74 px² and at its unloaded radius, model and cut hull 98–101 px, 7–10 %
-  // narrow, its centre within 0.7 px: only the diameters show it).
-  for (std::size_t i = 0; i < fits.size(); ++i)
-    if (fits[i].fitted && ctx.stents[i].branch == 0 && under_other_branch[i] && status[i].empty() &&
-        !(fits[i].cost <= params.max_ring_cost_px2 && fits[i].on_own_wire >= params.min_ring_on_wire_for_center))
-      status[i] = cat("under the other branches' rings its ring model does not fit closely: ", fixed(fits[i].cost, 2),
-                      " px², expected <= ", fixed(params.max_ring_cost_px2, 2),
-                      " px² (its wire there is cut to the model, which nothing else checks)");
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
