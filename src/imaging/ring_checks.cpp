@@ -1,0 +1,168 @@
+#include "imaging/ring_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+
+namespace evar::imaging {
+namespace {
+
+// Where ring k of branch b belongs by its trusted neighbours' fits (`trusted`, per stent)
+// and the device's spacing (branch_position_mm): between the neighbours on both sides, or
+// a spacing on from a neighbour on one side along the chain's direction there (that
+// neighbour and the next one on its side) or, for want of it, along the neighbour's fitted
+// axis. `dir`: the chain's direction at the ring, proximal -> distal.
+struct SpacingPlace {
+  bool known = false;
+  int neighbours = 0;  ///< how well it is known: 1 one neighbour and its axis, 2 two on one side, 3 one on each side
+  Vec3 center_mm = Vec3::Zero(), dir = Vec3::UnitZ();
+};
+SpacingPlace place_between(const DetectionContext& ctx, const std::vector<RingFit>& fits, const BranchContext& b,
+                           std::size_t k, const std::vector<char>& trusted) {
+  SpacingPlace out;
+  auto ok = [&](long m) { return m >= 0 && m < static_cast<long>(b.stents.size()) && trusted[static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)])]; };
+  auto at = [&](long m) { return static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)]); };
+  const long kk = static_cast<long>(k);
+  const double s_i = branch_position_mm(ctx.stents[at(kk)]);
+  if (ok(kk - 1) && ok(kk + 1)) {
+    const RingFit &fp = fits[at(kk - 1)], &fq = fits[at(kk + 1)];
+    const double sp = branch_position_mm(ctx.stents[at(kk - 1)]), sq = branch_position_mm(ctx.stents[at(kk + 1)]);
+    out.center_mm = fp.center_mm + (fq.center_mm - fp.center_mm) * ((s_i - sp) / (sq - sp));
+    out.dir = (fq.center_mm - fp.center_mm).normalized();
+    out.known = true;
+    out.neighbours = 3;  // both sides: better than one side's two
+    return out;
+  }
+  for (const long side : {-1L, 1L}) {
+    if (!ok(kk + side)) continue;
+    const RingFit& f = fits[at(kk + side)];
+    Vec3 dir = f.axis;  // proximal -> distal
+    out.neighbours = 1;
+    if (ok(kk + 2 * side)) {
+      dir = (side < 0 ? f.center_mm - fits[at(kk + 2 * side)].center_mm : fits[at(kk + 2 * side)].center_mm - f.center_mm).normalized();
+      out.neighbours = 2;
+    }
+    out.center_mm = f.center_mm + (s_i - branch_position_mm(ctx.stents[at(kk + side)])) * dir;
+    out.dir = dir;
+    out.known = true;
+    return out;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string ring_status(const RingFit& f, const DetectionParams& params) {
+  if (!f.reason.empty()) return f.reason;
+  if (f.in_view < 0.95)
+    return cat("outside the field of view (", fixed(100.0 * (1.0 - f.in_view), 0),
+               " % of its fitted ring model is outside the searched band)");
+  if (f.on_own_wire < params.min_ring_on_wire)
+    return cat("its ring model does not fit the wire: ", fixed(100.0 * f.on_own_wire, 0),
+               " % of the fitted model's wire lies on wire no other ring explains, expected >= ",
+               fixed(100.0 * params.min_ring_on_wire, 0), " %");
+  // Beside its centerline (across a sac) only a close fit is trusted: there the wire of
+  // other rings (the legs', a neighbour's) is within reach of a ring placed by a lateral start.
+  if (f.off_line_px > f.reach_from_line_px &&
+      !(f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center))
+    return cat("beside its centerline (", fixed(f.off_line_px, 0), " px off it) its ring model does not fit closely: ",
+               fixed(f.cost, 2), " px², expected <= ", fixed(params.max_ring_cost_px2, 2), " px²");
+  return "";
+}
+
+
+int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& fits, const DetectionParams& params,
+                       std::vector<std::string>& status) {
+  const std::vector<std::string> before = status;
+  int refused = 0;
+  for (const BranchContext& b : ctx.branches)
+    for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
+      const std::size_t p = static_cast<std::size_t>(b.stents[k - 1]), i = static_cast<std::size_t>(b.stents[k]),
+                        q = static_cast<std::size_t>(b.stents[k + 1]);
+      if (!fits[i].fitted || !before[i].empty() || !fits[p].fitted || !before[p].empty() || !fits[q].fitted || !before[q].empty()) continue;
+      const double s_prev = branch_position_mm(ctx.stents[i]) - branch_position_mm(ctx.stents[p]),
+                   s_next = branch_position_mm(ctx.stents[q]) - branch_position_mm(ctx.stents[i]);
+      const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
+      const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
+      const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
+      if (std::abs(shift_mm) <= params.spacing_slack_mm) continue;
+      status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
+                      b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
+                      fixed(params.spacing_slack_mm, 2), " mm)");
+      ++refused;
+    }
+  return refused;
+}
+
+
+int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                             double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
+                             std::vector<std::string>& status) {
+  int rescued = 0;
+  constexpr double kHold = 0.2;
+  std::vector<char> trusted(fits.size(), 0);
+  std::vector<int> tried_with(fits.size(), 0);  // trusted neighbours at the last attempt (tried again with more)
+  for (std::size_t i = 0; i < fits.size(); ++i) trusted[i] = fits[i].fitted && status[i].empty();
+  const std::size_t branches = ctx.branches.size() > 1 ? 1 : ctx.branches.size();
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t bi = 0; bi < branches; ++bi) {
+      const BranchContext& b = ctx.branches[bi];
+      for (std::size_t k = 0; k < b.stents.size(); ++k) {
+        const std::size_t i = static_cast<std::size_t>(b.stents[k]);
+        if (trusted[i] || !fits[i].fitted || fits[i].path < 0) continue;
+        const RingFit& f = fits[i];
+        // Refused for its fit, not for its place (ambiguous chain, field of view).
+        if (!f.reason.empty() || f.in_view < 0.95) continue;
+        const SpacingPlace place = place_between(ctx, fits, b, k, trusted);
+        if (!place.known || place.neighbours <= tried_with[i]) continue;
+        tried_with[i] = place.neighbours;
+        const bool first_fit_close = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
+        // The wire of the trusted rings and of other branches' rings is not its own; a refused
+        // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
+        std::vector<char> takes_wire(fits.size(), 0);
+        for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch;
+        // On the wire map, then (`refit_on_faint_wire`) on every pixel above the hysteresis'
+        // low threshold, connected to a strong one or not, straight or not: low dose loses
+        // faint struts from the map, and the line filter strings struts of neighbouring rings
+        // seen obliquely into a "line". Noise and clutter are there too, so only a close fit.
+        RingFit refit;
+        std::string why;
+        for (const double faint : {0.0, params.refit_on_faint_wire ? map.low_threshold : 0.0}) {
+          if (faint == 0.0 && !why.empty()) break;  // no faint attempt
+          refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire, faint);
+          why = refit.fitted ? ring_status(refit, params) : refit.reason;
+          const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
+          // A first fit that fitted closely but off its place, and a refit that fits closely
+          // too: two places on its wire. Only the refit well inside the slack is trusted
+          // (bifurcated-20 s9 ring 4: 0.13 px² 3.2 px proximal, refitted 0.06 px² 0.74 mm
+          // off its place, 3.0 px distal of its truth).
+          const double slack = first_fit_close ? 0.5 * params.spacing_slack_mm : params.spacing_slack_mm;
+          if (why.empty() && std::abs(off_mm) > slack)
+            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
+                      first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
+          if (why.empty() && (faint > 0.0 || needs_close_fit[i]) &&
+              !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
+            why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
+                      fixed(params.max_ring_cost_px2, 2), " px²");
+          log::debug("ring fit: stent ", i, " refitted between its neighbours", faint > 0.0 ? " on the faint wire too" : "",
+                     ": cost ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",
+                     fixed(off_mm, 2), " mm off its place, centre (", fixed(refit.center_px.x(), 1), " ",
+                     fixed(refit.center_px.y(), 1), ") px", why.empty() ? ": observed" : ": ", why);
+          if (why.empty()) break;
+        }
+        if (!why.empty()) continue;
+        fits[i] = std::move(refit);
+        status[i].clear();
+        trusted[i] = 1;
+        changed = true;
+        ++rescued;
+      }
+    }
+  }
+  return rescued;
+}
+
+}  // namespace evar::imaging

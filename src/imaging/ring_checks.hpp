@@ -1,0 +1,44 @@
+#pragma once
+// Internal: whether a fitted ring model is trusted, and the second chance of the refused
+// ones. A fitted ring is trusted when its model lies on its own wire, in view, near its
+// centerline or fitting closely (ring_status) and at the device's spacing between its
+// neighbours (refuse_off_spacing); a ring refused for its fit is fitted anew where its trusted
+// neighbours and the device's spacing put it (refit_between_neighbours, with
+// ring_fit.hpp's refit_ring_at).
+#include <string>
+#include <vector>
+
+#include "imaging/detection.hpp"
+#include "imaging/ring_fit.hpp"
+#include "imaging/wire_map.hpp"
+
+namespace evar::imaging {
+
+/// Why a fitted ring is not trusted, or "" (then it is observed, unless its device check
+/// refuses it later).
+std::string ring_status(const RingFit& f, const DetectionParams& params);
+
+/// The graft holds its rings at the device's spacing (deployed truth: 12.33–12.61 mm for
+/// 12.5 mm sewn): a ring fitted along its axis off the middle between its two trusted
+/// neighbours' fits by more than spacing_slack_mm sits on part of its struts or on a
+/// neighbour's (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px
+/// off). Each ring is judged against its neighbours as they stood before (no cascade within
+/// one call). Sets the status of those rings; returns how many.
+int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& fits, const DetectionParams& params,
+                       std::vector<std::string>& status);
+
+/// A ring refused for its fit (off its wire, off its place, beside its line) next to trusted
+/// neighbours is fitted anew where they and the device's spacing put it, held within
+/// 0.2 × its height (refit_ring_at), and observed if that fit passes every check the first
+/// one had to, its spacing included (with `status`, per stent, updated for those it rescues).
+/// Repeated while rings are rescued: a rescued ring places
+/// the next. Legs of bifurcated devices are not (their rings are not trusted). Rings with
+/// `needs_close_fit` (under another branch's rings) must fit closely. Returns how many rings
+/// it rescued.
+/// Why: most refused main rings were not rings the model cannot follow but fits that slid
+/// 4–28 px onto a neighbour's wire or part of their struts (measured on seeds 1–7).
+int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                             double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
+                             std::vector<std::string>& status);
+
+}  // namespace evar::imaging
