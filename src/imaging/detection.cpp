@@ -183,6 +183,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     if (refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status) == 0 ||
         refuse_off_spacing(ctx, fits, params, status) == 0)
       break;
+  if (params.tighten_loose_fits) tighten_loose_fits(map, ctx, params, near_px, fits, status);
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };

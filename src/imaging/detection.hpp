@@ -135,6 +135,10 @@ struct DetectionParams {
   /// the line filter strings struts of neighbouring rings seen obliquely into one "line".
   /// On the phantoms: 8 more rings, every one within 0.5 px (oblique s2, s3; low dose).
   bool refit_on_faint_wire = true;
+  /// A trusted ring whose fit is loose (above max_ring_cost_px2) is refitted where it is on
+  /// the faint wire too, and takes that fit where it is close (ring_checks.hpp
+  /// tighten_loose_fits): low-dose diameters 7.6 -> 5.4 %, 8.4 -> 3.7 %, 4.6 -> 1.2 %.
+  bool tighten_loose_fits = true;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

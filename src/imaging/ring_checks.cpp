@@ -165,4 +165,33 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
   return rescued;
 }
 
+int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                       std::vector<RingFit>& fits, const std::vector<std::string>& status) {
+  constexpr double kHold = 0.2;
+  // The trusted rings' wire and the other branches' is not its own (as for the refits).
+  std::vector<char> takes_wire(fits.size(), 0);
+  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
+  int tightened = 0;
+  const std::vector<RingFit> before = fits;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const RingFit& f = before[i];
+    if (!f.fitted || !status[i].empty() || f.path < 0 || (ctx.branches.size() > 1 && ctx.stents[i].branch != 0)) continue;
+    if (f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center) continue;  // close already
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, map.low_threshold);
+    const bool close = refit.fitted && ring_status(refit, params).empty() && refit.cost <= params.max_ring_cost_px2 &&
+                       refit.on_own_wire >= params.min_ring_on_wire_for_center;
+    const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
+    // Where it was: the trusted fit's place along the axis, to within half the slack (two
+    // places on its wire, as for the refits).
+    const bool in_place = std::abs(off_mm) <= 0.5 * params.spacing_slack_mm;
+    log::debug("ring fit: stent ", i, " (", fixed(f.cost, 2), " px²) refitted on the faint wire: ", fixed(refit.cost, 2), " px², ",
+               fixed(100.0 * refit.on_own_wire, 0), " %, ", fixed(off_mm, 2), " mm along its axis from its fit",
+               close && in_place ? ": taken" : "");
+    if (!(close && in_place)) continue;
+    fits[i] = std::move(refit);
+    ++tightened;
+  }
+  return tightened;
+}
+
 }  // namespace evar::imaging

@@ -41,4 +41,16 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
                              double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
                              std::vector<std::string>& status);
 
+/// A trusted ring fitted loosely (above max_ring_cost_px2: its measures are then its
+/// hull's or a loose model's) fitted anew where it is (held within 0.2 × its height of its
+/// fitted centre) on the faint wire (refit_ring_at with the wire map's low threshold), on the
+/// wire the trusted rings and the other branches' leave. Taken where it passes ring_status,
+/// fits closely and sits within half the spacing slack of the first fit along its axis; then
+/// the model gives the measures. Main-branch rings only. Returns how many were taken.
+/// Why: a loose fit is loose mostly because the wire map lost faint struts (low dose) or
+/// the line filter took some; its hull then holds noise or misses wire (low-dose s1, s4, s8:
+/// diameters 7.6, 8.4, 4.6 % off with the hull; 5.4, 3.7, 1.2 % refitted).
+int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                       std::vector<RingFit>& fits, const std::vector<std::string>& status);
+
 }  // namespace evar::imaging

@@ -417,6 +417,18 @@ TEST(PhantomCaseRefit, ARingWhoseFaintStrutsTheWireMapLostIsRefittedOnThem) {
   expect_observed_at_truth(after, 3);
 }
 
+// Bifurcated-20 seed 1's main ring 4 fits at 0.28 px², loosely: its hull gave the barycenter,
+// 1.39 px off (wire of the legs' fits and noise in it). Refitted where it is on the faint
+// wire it fits at 0.01 px² and its model gives the measures: within 1 px (measured 0.22 px).
+TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
+  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const DetectedCase before = detected_without(id, &imaging::DetectionParams::tighten_loose_fits), after(id);
+  ASSERT_TRUE(before.obs[4].observed) << before.obs[4].reason;
+  EXPECT_TRUE(before.obs[4].model_wire_px.empty()) << "measured by its model without the refit already";
+  expect_observed_at_truth(after, 4);
+  EXPECT_FALSE(after.obs[4].model_wire_px.empty()) << "not measured by its model";
+}
+
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
 TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
   const test::PhantomCaseId id{"bifurcated-20", 1};
