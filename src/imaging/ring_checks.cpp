@@ -130,8 +130,8 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         // seen obliquely into a "line". Noise and clutter are there too, so only a close fit.
         RingFit refit;
         std::string why;
-        for (const double faint : {0.0, params.refit_on_faint_wire ? map.low_threshold : 0.0}) {
-          if (faint == 0.0 && !why.empty()) break;  // no faint attempt
+        for (const bool faint : {false, true}) {
+          if (faint && !params.refit_on_faint_wire) break;
           refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire, faint);
           why = refit.fitted ? ring_status(refit, params) : refit.reason;
           const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
@@ -143,11 +143,11 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty() && std::abs(off_mm) > slack)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          if (why.empty() && (faint > 0.0 || needs_close_fit[i]) &&
+          if (why.empty() && (faint || needs_close_fit[i]) &&
               !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
                       fixed(params.max_ring_cost_px2, 2), " px²");
-          log::debug("ring fit: stent ", i, " refitted between its neighbours", faint > 0.0 ? " on the faint wire too" : "",
+          log::debug("ring fit: stent ", i, " refitted between its neighbours", faint ? " on the faint wire too" : "",
                      ": cost ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",
                      fixed(off_mm, 2), " mm off its place, centre (", fixed(refit.center_px.x(), 1), " ",
                      fixed(refit.center_px.y(), 1), ") px", why.empty() ? ": observed" : ": ", why);
@@ -177,7 +177,7 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
     const RingFit& f = before[i];
     if (!f.fitted || !status[i].empty() || f.path < 0 || (ctx.branches.size() > 1 && ctx.stents[i].branch != 0)) continue;
     if (f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center) continue;  // close already
-    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, map.low_threshold);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true);
     const bool close = refit.fitted && ring_status(refit, params).empty() && refit.cost <= params.max_ring_cost_px2 &&
                        refit.on_own_wire >= params.min_ring_on_wire_for_center;
     const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;

@@ -33,9 +33,9 @@ using Params = std::array<double, kParams>;
 class WireDistance {
 public:
   /// Over the band's box, or over `window` (u0, v0, u1, v1 inclusive) within it; with
-  /// `faint_vesselness` > 0, band pixels whose vesselness reaches it are wire too.
+  /// `faint`, WireMap::faint pixels are wire too.
   WireDistance(const WireMap& map, const std::vector<char>* excluded = nullptr, const std::array<int, 4>* window = nullptr,
-               double faint_vesselness = 0.0)
+               bool faint = false)
       : u0_(map.roi_u0), v0_(map.roi_v0) {
     w_ = map.roi_width;
     h_ = map.roi_height;
@@ -52,7 +52,7 @@ public:
     for (int y = 0; y < h_; ++y)
       for (int x = 0; x < w_; ++x) {
         const std::size_t g = static_cast<std::size_t>(u0_ + x) + static_cast<std::size_t>(map.width) * (v0_ + y);
-        const bool wire = map.wire[g] || (faint_vesselness > 0.0 && map.band[g] && map.vesselness[g] >= faint_vesselness);
+        const bool wire = map.wire[g] || (faint && map.faint[g]);
         if (wire && !(excluded && (*excluded)[g])) src.at<unsigned char>(y, x) = 0;
       }
     cv::Mat dst;
@@ -968,7 +968,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
                       int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire,
-                      double faint_vesselness) {
+                      bool faint_wire) {
   require(i < fits.size() && fits.size() == ctx.stents.size() && takes_wire.size() == fits.size(), "refit_ring_at: stent ", i,
           " of ", fits.size(), " fits (", takes_wire.size(), " flags) for a device of ", ctx.stents.size(), " stents");
   RingFit fit;
@@ -982,7 +982,7 @@ RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std
   std::vector<char> taken(map.wire.size(), 0);
   const NearSets near(map, others, near_px);
   near.apply(taken, i, [](std::size_t) { return true; }, 1);
-  const WireDistance rest(map, &taken, &s.window, faint_vesselness), all(map, nullptr, nullptr, faint_vesselness);
+  const WireDistance rest(map, &taken, &s.window, faint_wire), all(map, nullptr, nullptr, faint_wire);
   search(s, rest, nullptr);
   // Of its local optima, the one that leaves least of the free wire inside it unexplained
   // (as fit_rings chooses).

@@ -79,14 +79,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
 /// its height of that start, on the wire the other fitted rings j of `fits` with
 /// `takes_wire[j]` leave (their projected models' wire within `near_px` taken away: the
 /// caller's trusted fits, say — a refused fit beside it may lie on its wire). With
-/// `faint_vesselness` > 0 the wire is also every band pixel whose vesselness reaches it
-/// (the wire map's low threshold: the faint struts the hysteresis or the line filter left
-/// out). Its RingFit::on_own_wire and cost are measured on that same wire. Why: a ring whose own search slid onto a neighbour's wire, or onto part
-/// of its struts, is refused ("does not fit the wire", "off its place"); started where the
-/// graft holds it and held there, it can only fit its own wire — or stay refused.
+/// `faint_wire` the wire is also WireMap::faint (every pixel of the band or the lumen whose
+/// vesselness reaches the wire map's low threshold: the faint struts the hysteresis, the
+/// line filter or the band left out). Its RingFit::on_own_wire and cost are measured on that
+/// same wire.
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
                       int path_index, const Vec3& center_mm, double hold, double near_px,
-                      const std::vector<char>& takes_wire, double faint_vesselness = 0.0);
+                      const std::vector<char>& takes_wire, bool faint_wire = false);
 
 // assign_to_rings (ring_assign.hpp) gives each fitted ring its wire pixels.
 

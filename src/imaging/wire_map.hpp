@@ -18,6 +18,12 @@ struct WireMap {
   std::vector<float> vesselness;    ///< Frangi measure in [0, 1], 0 outside the band
   std::vector<std::uint8_t> band;   ///< 1 inside the mask band around the centerlines
   std::vector<std::uint8_t> wire;   ///< 1 = wire pixel
+  /// 1 = vesselness at least the low threshold, connected to a strong pixel or not, straight
+  /// or not, inside the band or within the lumen (as far as the band's box reaches: across a
+  /// sac the device runs beside the centerline, beyond the stents' band). Not used by the
+  /// separation or the first ring fits: a ring refitted where its neighbours put it may use
+  /// it (ring_checks.hpp).
+  std::vector<std::uint8_t> faint;
   std::vector<int> component;       ///< 8-connected component label of wire pixels, 0 = none
   std::vector<float> orientation;   ///< wire direction at wire pixels, rad in [0, π) (u axis = 0)
   int component_count = 0;          ///< labels are 1..component_count
