@@ -168,8 +168,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<char> needs_close_fit(fits.size(), 0);
   for (std::size_t i = 0; i < fits.size(); ++i) {
     needs_close_fit[i] = fits[i].fitted && ctx.stents[i].branch == 0 && under_other_branch[i];
-    if (needs_close_fit[i] && status[i].empty() &&
-        !(fits[i].cost <= params.max_ring_cost_px2 && fits[i].on_own_wire >= params.min_ring_on_wire_for_center))
+    if (needs_close_fit[i] && status[i].empty() && !fits_closely(fits[i], params))
       status[i] = cat("under the other branches' rings its ring model does not fit closely: ", fixed(fits[i].cost, 2),
                       " px², expected <= ", fixed(params.max_ring_cost_px2, 2),
                       " px² (its wire there is cut to the model, which nothing else checks)");
@@ -239,7 +238,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // The lumen where the ring was fitted, not where the separation had put it (its device
     // check's upper bound on the diameter).
     if (f.lumen_radius_mm > 0.0) r.lumen_radius_mm = f.lumen_radius_mm;
-    r.model_fits = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
+    r.model_fits = fits_closely(f, params);
     r.model_curve_px = f.curve_px;
     r.reason = status[i];
   }

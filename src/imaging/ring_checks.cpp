@@ -9,6 +9,10 @@
 namespace evar::imaging {
 namespace {
 
+// A refit is held within this × the ring's height of where it is started (2 mm for the main
+// body's rings; the deployed spacing is within 0.17 mm of the sewn one).
+constexpr double kHold = 0.2;
+
 // Where ring k of branch b belongs by its trusted neighbours' fits (`trusted`, per stent)
 // and the device's spacing (branch_position_mm): between the neighbours on both sides, or
 // a spacing on from a neighbour on one side along the chain's direction there (that
@@ -66,7 +70,7 @@ std::string ring_status(const RingFit& f, const DetectionParams& params) {
   // Beside its centerline (across a sac) only a close fit is trusted: there the wire of
   // other rings (the legs', a neighbour's) is within reach of a ring placed by a lateral start.
   if (f.off_line_px > f.reach_from_line_px &&
-      !(f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center))
+      !fits_closely(f, params))
     return cat("beside its centerline (", fixed(f.off_line_px, 0), " px off it) its ring model does not fit closely: ",
                fixed(f.cost, 2), " px², expected <= ", fixed(params.max_ring_cost_px2, 2), " px²");
   return "";
@@ -101,7 +105,6 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
                              double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
                              std::vector<std::string>& status) {
   int rescued = 0;
-  constexpr double kHold = 0.2;
   std::vector<char> trusted(fits.size(), 0);
   std::vector<int> tried_with(fits.size(), 0);  // trusted neighbours at the last attempt (tried again with more)
   for (std::size_t i = 0; i < fits.size(); ++i) trusted[i] = fits[i].fitted && status[i].empty();
@@ -119,7 +122,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         const SpacingPlace place = place_between(ctx, fits, b, k, trusted);
         if (!place.known || place.neighbours <= tried_with[i]) continue;
         tried_with[i] = place.neighbours;
-        const bool first_fit_close = f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
+        const bool first_fit_close = fits_closely(f, params);
         // The wire of the trusted rings and of other branches' rings is not its own; a refused
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
         std::vector<char> takes_wire(fits.size(), 0);
@@ -143,8 +146,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty() && std::abs(off_mm) > slack)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          if (why.empty() && (faint || needs_close_fit[i]) &&
-              !(refit.cost <= params.max_ring_cost_px2 && refit.on_own_wire >= params.min_ring_on_wire_for_center))
+          if (why.empty() && (faint || needs_close_fit[i]) && !fits_closely(refit, params))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
                       fixed(params.max_ring_cost_px2, 2), " px²");
           log::debug("ring fit: stent ", i, " refitted between its neighbours", faint ? " on the faint wire too" : "",
@@ -167,7 +169,6 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
 
 int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                        std::vector<RingFit>& fits, const std::vector<std::string>& status) {
-  constexpr double kHold = 0.2;
   // The trusted rings' wire and the other branches' is not its own (as for the refits).
   std::vector<char> takes_wire(fits.size(), 0);
   for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
@@ -176,10 +177,9 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
   for (std::size_t i = 0; i < fits.size(); ++i) {
     const RingFit& f = before[i];
     if (!f.fitted || !status[i].empty() || f.path < 0 || (ctx.branches.size() > 1 && ctx.stents[i].branch != 0)) continue;
-    if (f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center) continue;  // close already
+    if (fits_closely(f, params)) continue;  // close already
     RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true);
-    const bool close = refit.fitted && ring_status(refit, params).empty() && refit.cost <= params.max_ring_cost_px2 &&
-                       refit.on_own_wire >= params.min_ring_on_wire_for_center;
+    const bool close = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params);
     const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
     // Where it was: the trusted fit's place along the axis, to within half the slack (two
     // places on its wire, as for the refits).

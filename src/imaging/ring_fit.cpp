@@ -507,6 +507,26 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
   return explained + left > 0 ? static_cast<double>(left) / (explained + left) : 0.0;
 }
 
+// Of the setup's local optima (its last search's candidates, at least one), the one that
+// scores best by both sides: its chamfer cost on `rest` (the others' wire, `taken`, away)
+// plus τ² × the fraction of free wire inside its hull that it leaves unexplained (a ring
+// whose front and back sit on one zig-zag leaves the other). Sets s.x; returns its curve.
+std::vector<Vec2> choose_candidate(const WireMap& map, const ExpectedStent& st, const WireDistance& rest,
+                                   const std::vector<char>& taken, double near_px, RingSetup& s) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<Vec2> curve;
+  for (const auto& cand : s.candidates) {
+    std::vector<Vec2> c = curve_at(s.prob, cand.first, st);
+    const double score = s.prob.cost(cand.first, rest) + s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
+    if (score < best) {
+      best = score;
+      s.x = cand.first;
+      curve = std::move(c);
+    }
+  }
+  return curve;
+}
+
 // Where a chain of stents (one branch, proximal -> distal) lies along centerline line
 // `path_index`: the device's spacing (ExpectedStent::branch_center_mm, or position_mm)
 // slides along the line's 3D arc length in 1 mm steps; each stent there scores the best
@@ -936,17 +956,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     const auto any = [](std::size_t) { return true; };
     refit_near.apply(taken, i, any, 1);
     const WireDistance rest(map, &taken, &setups[i].window);
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& cand : s.candidates) {
-      const std::vector<Vec2> c = curve_at(s.prob, cand.first, ctx.stents[i]);
-      const double score = s.prob.cost(cand.first, rest) +
-                           s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
-      if (score < best) {
-        best = score;
-        s.x = cand.first;
-        curves[i] = c;
-      }
-    }
+    curves[i] = choose_candidate(map, ctx.stents[i], rest, taken, near_px, s);
     refit_near.apply(taken, i, any, 0);
   });
 
@@ -984,22 +994,8 @@ RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std
   near.apply(taken, i, [](std::size_t) { return true; }, 1);
   const WireDistance rest(map, &taken, &s.window, faint_wire), all(map, nullptr, nullptr, faint_wire);
   search(s, rest, nullptr);
-  // Of its local optima, the one that leaves least of the free wire inside it unexplained
-  // (as fit_rings chooses).
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<Vec2> curve;
-  Params chosen = s.x;
-  for (const auto& cand : s.candidates) {
-    const std::vector<Vec2> c = curve_at(s.prob, cand.first, ctx.stents[i]);
-    const double score = s.prob.cost(cand.first, rest) + s.prob.tau_px * s.prob.tau_px * unexplained_fraction(map, c, taken, near_px + 1.0);
-    if (score < best) {
-      best = score;
-      chosen = cand.first;
-      curve = c;
-    }
-  }
-  s.x = chosen;
-  if (curve.empty()) curve = curve_of(s, ctx.stents[i]);
+  const std::vector<Vec2> curve =
+      s.candidates.empty() ? curve_of(s, ctx.stents[i]) : choose_candidate(map, ctx.stents[i], rest, taken, near_px, s);
   report_fit(ctx, i, s, curve, all, rest, near_px, fit);
   return fit;
 }

@@ -46,6 +46,22 @@ double otsu_threshold(const std::vector<float>& values, double vmax) {
   return (best_bin + 1.0) / kBins * vmax;
 }
 
+// Draws into `mask` (offset: the image position of its (0, 0)) each projected centerline
+// segment i of every path, half-width half_width_mm(path, i) at the segment's scale + 2 px
+// (no segment where that is 0).
+template <class HalfWidth>
+void draw_band(cv::Mat& mask, const std::vector<ProjectedPath>& paths, const cv::Point& offset, HalfWidth&& half_width_mm) {
+  for (const auto& path : paths)
+    for (std::size_t i = 0; i + 1 < path.points_px.size(); ++i) {
+      const double w_mm = half_width_mm(path, i);
+      if (!(w_mm > 0.0)) continue;
+      const double r = w_mm * std::max(path.px_per_mm[i], path.px_per_mm[i + 1]) + 2.0;
+      const cv::Point a(cvRound(path.points_px[i].x()), cvRound(path.points_px[i].y()));
+      const cv::Point b(cvRound(path.points_px[i + 1].x()), cvRound(path.points_px[i + 1].y()));
+      cv::line(mask, a - offset, b - offset, cv::Scalar(1), std::max(1, cvRound(2.0 * r)), cv::LINE_8);
+    }
+}
+
 }  // namespace
 
 double typical_px_per_mm(const DetectionContext& context) {
@@ -79,40 +95,15 @@ void compute_wire_map(const Image2D& view, const DetectionContext& context, cons
   map.band.assign(n, 0);
   cv::Mat band(view.height, view.width, CV_8U, map.band.data());
   const double radius_mm = params.band_factor * max_stent_radius_mm(context);
-  for (const auto& path : context.paths) {
-    for (std::size_t i = 0; i + 1 < path.points_px.size(); ++i) {
-      const double r = radius_mm * std::max(path.px_per_mm[i], path.px_per_mm[i + 1]) + 2.0;
-      const cv::Point a(cvRound(path.points_px[i].x()), cvRound(path.points_px[i].y()));
-      const cv::Point b(cvRound(path.points_px[i + 1].x()), cvRound(path.points_px[i + 1].y()));
-      cv::line(band, a, b, cv::Scalar(1), std::max(1, cvRound(2.0 * r)), cv::LINE_8);
-    }
-  }
+  draw_band(band, context.paths, cv::Point(0, 0), [&](const ProjectedPath&, std::size_t) { return radius_mm; });
   const cv::Rect roi = cv::boundingRect(band);
-  // The lumen's reach (for map.faint): the lumen radius + a wire where it is wider than the band.
-  map.faint.assign(n, 0);
-  {
-    cv::Mat lumen(view.height, view.width, CV_8U, map.faint.data());
-    for (const auto& path : context.paths) {
-      if (path.radius_mm.size() != path.points_px.size()) continue;
-      for (std::size_t i = 0; i + 1 < path.points_px.size(); ++i) {
-        const double lumen_mm = std::max(path.radius_mm[i], path.radius_mm[i + 1]) + context.wire_diameter_mm;
-        if (lumen_mm <= radius_mm) continue;
-        const double r = lumen_mm * std::max(path.px_per_mm[i], path.px_per_mm[i + 1]) + 2.0;
-        const cv::Point a(cvRound(path.points_px[i].x()), cvRound(path.points_px[i].y()));
-        const cv::Point b(cvRound(path.points_px[i + 1].x()), cvRound(path.points_px[i + 1].y()));
-        cv::line(lumen, a, b, cv::Scalar(1), std::max(1, cvRound(2.0 * r)), cv::LINE_8);
-      }
-    }
-  }
   map.normalized.assign(n, 1.0f);
   map.vesselness.assign(n, 0.0f);
   map.wire.assign(n, 0);
   map.component.assign(n, 0);
   map.orientation.assign(n, 0.0f);
-  if (roi.area() == 0) {  // no centerline inside the image: nothing to find
-    std::fill(map.faint.begin(), map.faint.end(), 0);
-    return;
-  }
+  map.faint.assign(n, 0);
+  if (roi.area() == 0) return;  // no centerline inside the image: nothing to find
   map.roi_u0 = roi.x;
   map.roi_v0 = roi.y;
   map.roi_width = roi.width;
@@ -164,10 +155,7 @@ void compute_wire_map(const Image2D& view, const DetectionContext& context, cons
       vmax = std::max(vmax, x);
     }
   }
-  if (vmax <= 0.0f) {
-    std::fill(map.faint.begin(), map.faint.end(), 0);
-    return;
-  }
+  if (vmax <= 0.0f) return;
   // Otsu between "wire" and "not wire" among responding pixels: the zero mass (wrong sign
   // of curvature) would otherwise dominate the histogram.
   const float floor = 0.02f * vmax;
@@ -176,28 +164,23 @@ void compute_wire_map(const Image2D& view, const DetectionContext& context, cons
     for (int u = 0; u < roi.width; ++u)
       if (row[u] > floor) in_band.push_back(row[u]);  // 0 outside the band
   }
-  if (in_band.size() < 16) {
-    std::fill(map.faint.begin(), map.faint.end(), 0);
-    return;
-  }
+  if (in_band.size() < 16) return;
   map.high_threshold = otsu_threshold(in_band, vmax);
   map.low_threshold = params.hysteresis_low_ratio * map.high_threshold;
-  // The faint wire: at least the low threshold, in the band or in the lumen's reach (above),
-  // within the band's box (the vesselness is computed there only).
-  for (int v = 0; v < view.height; ++v) {
-    std::uint8_t* row = map.faint.data() + static_cast<std::size_t>(v) * view.width;
-    if (v < roi.y || v >= roi.y + roi.height) {
-      std::fill(row, row + view.width, 0);
-      continue;
-    }
-    std::fill(row, row + roi.x, 0);
-    std::fill(row + roi.x + roi.width, row + view.width, 0);
-  }
+  // The faint wire: at least the low threshold, in the band or, where the lumen is wider than
+  // the band, within the lumen's wall (+ a wire), over the band's box (where the vesselness is).
+  cv::Mat reach(roi.height, roi.width, CV_8U, cv::Scalar(0));
+  draw_band(reach, context.paths, roi.tl(), [&](const ProjectedPath& path, std::size_t i) {
+    if (path.radius_mm.size() != path.points_px.size()) return 0.0;
+    const double lumen_mm = std::max(path.radius_mm[i], path.radius_mm[i + 1]) + context.wire_diameter_mm;
+    return lumen_mm > radius_mm ? lumen_mm : 0.0;
+  });
   for (int v = 0; v < roi.height; ++v) {
     const std::size_t row = static_cast<std::size_t>(roi.x) + static_cast<std::size_t>(v + roi.y) * view.width;
     for (int u = 0; u < roi.width; ++u) {
       const std::size_t g = row + static_cast<std::size_t>(u);
-      map.faint[g] = (map.band[g] || map.faint[g]) && vroi[static_cast<std::size_t>(u) + static_cast<std::size_t>(v) * roi.width] >= map.low_threshold;
+      map.faint[g] = (map.band[g] || reach.at<std::uint8_t>(v, u)) &&
+                     vroi[static_cast<std::size_t>(u) + static_cast<std::size_t>(v) * roi.width] >= map.low_threshold;
     }
   }
 
