@@ -126,7 +126,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         // The wire of the trusted rings and of other branches' rings is not its own; a refused
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
         std::vector<char> takes_wire(fits.size(), 0);
-        for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch;
+        for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || (ctx.stents[j].branch != ctx.stents[i].branch && !needs_close_fit[i]);
         // On the wire map, then (`refit_on_faint_wire`) on every pixel above the hysteresis'
         // low threshold, connected to a strong one or not, straight or not: low dose loses
         // faint struts from the map, and the line filter strings struts of neighbouring rings
