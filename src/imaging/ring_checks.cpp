@@ -125,6 +125,9 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         const bool first_fit_close = fits_closely(f, params);
         // The wire of the trusted rings and of other branches' rings is not its own; a refused
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
+        // Under the legs, whose fits are not trusted and lie on its struts as often as on their
+        // own, it keeps their wire and must fit closely (bifurcated-20 s8 ring 6: 64–76 % on
+        // its own wire without theirs, 0.01 px² and 0.3 px from its truth with it).
         std::vector<char> takes_wire(fits.size(), 0);
         for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || (ctx.stents[j].branch != ctx.stents[i].branch && !needs_close_fit[i]);
         // On the wire map, then (`refit_on_faint_wire`) on every pixel above the hysteresis'

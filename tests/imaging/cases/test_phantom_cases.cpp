@@ -429,6 +429,16 @@ TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
   EXPECT_FALSE(after.obs[4].model_wire_px.empty()) << "not measured by its model";
 }
 
+// Low-dose seed 5's main ring 5 lies under the legs' fits, so only a close fit of it is
+// trusted. Refitted between its neighbours with the legs' untrusted fits' wire taken away,
+// 77 % of its model lay on the rest (refused); on the faint wire, the legs' fits' wire
+// included, it fits at 0.18 px² and is observed at its truth: within 1 px (measured 0.1 px)
+// and 3 % on both diameters (1.0 %).
+TEST(PhantomCaseRefit, AMainRingUnderTheLegsIsRefittedOnTheWireTheirUntrustedFitsHold) {
+  const DetectedCase dc(test::PhantomCaseId{"low-dose", 5});
+  expect_observed_at_truth(dc, 5);
+}
+
 // The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
 TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
   const test::PhantomCaseId id{"bifurcated-20", 1};
