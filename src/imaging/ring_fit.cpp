@@ -235,13 +235,14 @@ Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Para
   return v[best];
 }
 
-// Worker threads for `n` independent fits: one per core, at most n — and one for fewer than
-// kParallelFrom: a single-branch device's rings take ~30 ms in all, and short-lived threads'
-// own malloc arenas made the next view's filters fault their multi-MB buffers in again
-// (1024² tube view: wire map 30 -> 120 ms, measured with and without MALLOC_ARENA_MAX=1).
-constexpr std::size_t kParallelFrom = 12;
+// Worker threads for `n` independent fits: one per core, at most n. (Until session 6 only
+// from 12 fits on: short-lived threads' malloc arenas once made the next view's filters
+// fault their multi-MB buffers in again, wire map 30 -> 120 ms. detect_stents keeps its
+// wire map per thread between views since, and with threads for every device the rendered
+// 1024² tube's ring fit takes 75 ms instead of 130, its wire map still 30 ms; the same
+// observations on all 50 phantom cases.)
 std::size_t worker_count(std::size_t n) {
-  if (n < kParallelFrom) return 1;
+  if (n < 2) return 1;
   return std::max<std::size_t>(1, std::min<std::size_t>(n, std::thread::hardware_concurrency()));
 }
 
