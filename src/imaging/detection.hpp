@@ -135,6 +135,12 @@ struct DetectionParams {
   /// the line filter strings struts of neighbouring rings seen obliquely into one "line".
   /// On the phantoms: 8 more rings, every one within 0.5 px (oblique s2, s3; low dose).
   bool refit_on_faint_wire = true;
+  /// A ring placed by neighbours on one side only (the chain's straight line extrapolated)
+  /// whose refits there are refused is refitted once more on the faint wire at the same place
+  /// along the chain but at its first fit's offset across it: the device bends where the
+  /// legs' gates open (bifurcated-20 s5 ring 6: 8.7 px across the line, beyond the refit's
+  /// 2 mm hold; refitted so, 0.5 px from its truth). It must pass every check as well.
+  bool refit_beside_chain = true;
   /// A trusted ring whose fit is loose (above max_ring_cost_px2) is refitted where it is on
   /// the faint wire too, and takes that fit where it is close (ring_checks.hpp
   /// tighten_loose_fits): low-dose diameters 7.6 -> 5.4 %, 8.4 -> 3.7 %, 4.6 -> 1.2 %.

@@ -136,9 +136,16 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         // seen obliquely into a "line". Noise and clutter are there too, so only a close fit.
         RingFit refit;
         std::string why;
-        for (const bool faint : {false, true}) {
+        // Beyond its last trusted neighbour the chain's straight line may miss where the device
+        // bends (bifurcated-20 s5 ring 6: 8.7 px across it): a third attempt, on the faint wire,
+        // keeps the first fit's offset across the chain and the place along it.
+        const Vec3 across = (f.center_mm - place.center_mm) - (f.center_mm - place.center_mm).dot(place.dir) * place.dir;
+        const int attempts = place.neighbours < 3 && params.refit_beside_chain ? 3 : 2;
+        for (int attempt = 0; attempt < attempts; ++attempt) {
+          const bool faint = attempt > 0;
           if (faint && !params.refit_on_faint_wire) break;
-          refit = refit_ring_at(map, ctx, fits, i, f.path, place.center_mm, kHold, near_px, takes_wire, faint);
+          const Vec3 start = attempt == 2 ? Vec3(place.center_mm + across) : place.center_mm;
+          refit = refit_ring_at(map, ctx, fits, i, f.path, start, kHold, near_px, takes_wire, faint);
           why = refit.fitted ? ring_status(refit, params) : refit.reason;
           const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
           // A first fit that fitted closely but off its place, and a refit that fits closely
@@ -153,6 +160,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
                       fixed(params.max_ring_cost_px2, 2), " px²");
           log::debug("ring fit: stent ", i, " refitted between its neighbours", faint ? " on the faint wire too" : "",
+                     attempt == 2 ? ", at its first fit's offset across the chain" : "",
                      ": cost ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",
                      fixed(off_mm, 2), " mm off its place, centre (", fixed(refit.center_px.x(), 1), " ",
                      fixed(refit.center_px.y(), 1), ") px", why.empty() ? ": observed" : ": ", why);

@@ -439,7 +439,19 @@ TEST(PhantomCaseRefit, AMainRingUnderTheLegsIsRefittedOnTheWireTheirUntrustedFit
   expect_observed_at_truth(dc, 5);
 }
 
-// The ring fit runs on 2 threads from 12 fits on: the answer must not depend on them.
+// Bifurcated-20 seed 5's distal main ring (under the legs' gates): the straight line of rings
+// 4 and 5 puts it 8.7 px beside its truth, beyond the refit's hold, and every refit there is
+// refused (40–62 % on its own wire). At its first fit's offset across that line it fits
+// closely on the faint wire and is observed at its truth: within 1 px (measured 0.5 px) and
+// 3 % on both diameters (0.6 %).
+TEST(PhantomCaseRefit, ARingBeyondItsLastNeighbourIsRefittedBesideTheChainsLine) {
+  const test::PhantomCaseId id{"bifurcated-20", 5};
+  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_beside_chain), after(id);
+  ASSERT_FALSE(before.obs[6].observed) << "observed without the refit beside the line";
+  expect_observed_at_truth(after, 6);
+}
+
+// The ring fit runs on 2 threads: the answer must not depend on them.
 TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
   const test::PhantomCaseId id{"bifurcated-20", 1};
   const DetectedCase a(id), b(id);
