@@ -7,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <cstdlib>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -353,6 +352,10 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   return "";
 }
 
+// A search whose best descent costs more than this (px², the close-fit bound's default,
+// DetectionParams::max_ring_cost_px2) descends from tilted starts too (search).
+constexpr double kTiltedStartsAbovePx2 = 0.2;
+
 // Coarse grid (twist over one period × shift along and across the axis × two radii), then
 // Nelder–Mead from the three best and from `warm` (if finite cost). Updates s.x, s.cost.
 void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
@@ -409,6 +412,26 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
     m[2] = mirrored.dot(prob.b1) / mirrored.dot(prob.axis0);
     m[3] = mirrored.dot(prob.b2) / mirrored.dot(prob.axis0);
     descend(m);
+  }
+  // A fit still loose after all that: descend from tilted starts too. The coarse grid's
+  // axis is the centerline's, and the descents from it stay near it; a ring tilted ~20° off
+  // its centerline is then never found (oblique s5 ring 2, where the neck flares into the
+  // sac, tilted 18.5°: on its own truth wire alone 8.8 px off at 1.49 px²; with these
+  // starts 0.24 px at 0.000 px²). At the start's place and radius: tilts of 12° and 20° in
+  // 8 directions × the grid's twists, the two best descended.
+  if (s.cost > kTiltedStartsAbovePx2) {
+    std::vector<Start> tilted;
+    tilted.reserve(2 * 8 * kTwists);
+    for (const double deg : {12.0, 20.0})
+      for (int d = 0; d < 8; ++d)
+        for (int t = 0; t < kTwists; ++t) {
+          const double dir = d * kPi / 4.0, tan_tilt = std::tan(deg * kPi / 180.0);
+          const Params x{0.0, 0.0, tan_tilt * std::cos(dir), tan_tilt * std::sin(dir), t * prob.twist_period / kTwists,
+                         s.r_scale, 0.0, 0.0, 0.0, 0.0};
+          tilted.push_back({prob.cost(x, dist), x});
+        }
+    std::partial_sort(tilted.begin(), tilted.begin() + 2, tilted.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+    for (std::size_t k = 0; k < 2; ++k) descend(tilted[k].x);
   }
 }
 

@@ -315,16 +315,24 @@ TEST_P(PhantomCaseDetection, DISABLED_EveryStentIsObserved) {
   EXPECT_LE(f.stents - f.observed, allowed);
 }
 
-// Every stent found, where the device has one branch (tube, fenestrated): since session 5
-// (rings refitted between their neighbours, the device check's lumen-held lower bound) no
-// stent of theirs is left, on seeds 1–7. Bifurcated devices: the test above, disabled.
-TEST_P(PhantomCaseDetection, EveryStentOfASingleBranchDeviceIsObserved) {
+// Every stent of the main branch found: all of a single-branch device (tube, fenestrated;
+// since session 5), the main body of a bifurcated one (since session 6: the tilted starts
+// of loose fits, the refits beside the chain's line and on the legs' untrusted wire). Not
+// on low dose, where the issue asks for the figures reported. Measured on seeds 1–10 of
+// every preset: every main-branch stent of the 40 cases that are not low dose. The legs:
+// DISABLED_EveryStentIsObserved above.
+TEST_P(PhantomCaseDetection, EveryStentOfTheMainBranchIsObserved) {
   const test::PhantomCaseId& id = GetParam();
-  const io::CaseSpec spec = io::load_case(id.case_json());
-  if (io::read_device(spec.device_file).branches.size() > 1) GTEST_SKIP() << "a bifurcated device: its legs are not observed yet";
-  const CaseFigures f = evaluate(id);
-  std::printf("%s\n", f.row.c_str());
-  EXPECT_EQ(f.observed, f.stents);
+  if (id.preset == "low-dose") GTEST_SKIP() << "low-dose: figures reported, not asserted";
+  const DetectedCase dc(id);
+  ASSERT_EQ(dc.obs.size(), dc.device.stents.size());
+  int main_stents = 0;
+  for (std::size_t i = 0; i < dc.obs.size(); ++i) {
+    if (dc.device.stents[i].branch != dc.device.spec.branches.front().id) continue;
+    ++main_stents;
+    EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  }
+  EXPECT_GT(main_stents, 0);
 }
 
 // Low dose, seed 2: the main body's wire fits as well one stent proximal of its place (the
