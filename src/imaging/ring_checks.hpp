@@ -40,8 +40,10 @@ int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& 
 /// one had to, its spacing included (with `status`, per stent, updated for those it rescues).
 /// Repeated while rings are rescued: a rescued ring places
 /// the next. Legs of bifurcated devices are not (their rings are not trusted). Rings with
-/// `needs_close_fit` (under another branch's rings) must fit closely. Returns how many rings
-/// it rescued.
+/// `needs_close_fit` (under another branch's rings) must fit closely, and keep the other
+/// branches' untrusted wire. The attempts: at that place on the wire map, then on the faint
+/// wire, then (placed from one side only, DetectionParams::refit_beside_chain) on the faint
+/// wire at the first fit's offset across the chain. Returns how many rings it rescued.
 /// Why: most refused main rings were not rings the model cannot follow but fits that slid
 /// 4–28 px onto a neighbour's wire or part of their struts (measured on seeds 1–7).
 int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
