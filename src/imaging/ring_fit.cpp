@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <cstdlib>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -357,7 +358,8 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
 constexpr double kTiltedStartsAbovePx2 = 0.2;
 
 // Coarse grid (twist over one period × shift along and across the axis × two radii), then
-// Nelder–Mead from the three best and from `warm` (if finite cost). Updates s.x, s.cost.
+// Nelder–Mead from the four best distinct starts, from `warm` (if finite cost), from the
+// mirror of the best tilt and, for a fit still loose, from tilted starts. Updates s.x, s.cost.
 void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
   const RingProblem& prob = s.prob;
   const double h_px = prob.height0_mm * s.ppm, d_px = 2.0 * prob.radius0_mm * s.ppm;
