@@ -103,7 +103,6 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
 }
 
-
 // Count-only markers: each goes to the observed stent whose hull holds it, or the nearest
 // within `reach_px` (markers sit on the graft, close to the hull).
 void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, std::vector<StentObservation>& obs,

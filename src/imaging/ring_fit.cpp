@@ -4,10 +4,10 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numeric>
-#include <cstdlib>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -78,7 +78,6 @@ private:
   int u0_, v0_, w_ = 0, h_ = 0;
   std::vector<float> d_;
 };
-
 
 // One ring's model and its start: what a cost evaluation needs, precomputed.
 struct RingProblem {
@@ -424,14 +423,17 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
   if (s.cost > kTiltedStartsAbovePx2) {
     std::vector<Start> tilted;
     tilted.reserve(2 * 8 * kTwists);
-    for (const double deg : {12.0, 20.0})
-      for (int d = 0; d < 8; ++d)
+    for (const double deg : {12.0, 20.0}) {
+      const double tan_tilt = std::tan(deg * kPi / 180.0);
+      for (int d = 0; d < 8; ++d) {
+        const double dir = d * kPi / 4.0;
         for (int t = 0; t < kTwists; ++t) {
-          const double dir = d * kPi / 4.0, tan_tilt = std::tan(deg * kPi / 180.0);
           const Params x{0.0, 0.0, tan_tilt * std::cos(dir), tan_tilt * std::sin(dir), t * prob.twist_period / kTwists,
                          s.r_scale, 0.0, 0.0, 0.0, 0.0};
           tilted.push_back({prob.cost(x, dist), x});
         }
+      }
+    }
     std::partial_sort(tilted.begin(), tilted.begin() + 2, tilted.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
     for (std::size_t k = 0; k < 2; ++k) descend(tilted[k].x);
   }
@@ -807,7 +809,6 @@ int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, i
   return chosen;
 }
 
-
 // Fills `fit` (fitted) from stent i's setup `s` and its projected model `curve`: the pose,
 // and the fractions of the curve on the wire (`all`), on its own wire (`own`: the other
 // fitted rings' wire taken away — a ring slid half onto its neighbour's wire is on wire,
@@ -1000,7 +1001,6 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   });
   return fits;
 }
-
 
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
                       int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire,

@@ -445,8 +445,6 @@ void refit_parts(Chain& c, const DetectionContext& ctx, const Profile& prof, con
   }
 }
 
-
-
 // Wire density between rings i and i+1 of a single-branch chain, measured along a boundary
 // fitted in the image rather than straight across the line: a ring tilted on its own has
 // its apex row tilted too, so the straight boundary crosses its apices although the rings

@@ -399,19 +399,27 @@ void expect_observed_at_truth(const DetectedCase& dc, std::size_t i) {
   EXPECT_LE(std::abs(dc.obs[i].distal_diameter_px / t.distal_px - 1.0), 0.03) << "stent " << i;
 }
 
+// Stent i of case `id` refused with the rescue `flag` off, observed at its truth with it on.
+struct Rescue {
+  DetectedCase before, after;
+};
+Rescue expect_rescued_by(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag, std::size_t i) {
+  Rescue r{detected_without(id, flag), DetectedCase(id)};
+  EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without the rescue";
+  expect_observed_at_truth(r.after, i);
+  return r;
+}
+
 // Tube seed 5's ring 1: its own search slid 11.7 px onto its neighbours' wire, and the fit
 // was refused (89 % on its own wire). Fitted anew where rings 0 and 2 and the device's
 // spacing put it, it is observed at its truth: within 1 px (the figure; measured
 // 0.20 px) and 3 % on both diameters.
 TEST(PhantomCaseRefit, ARingThatSlidOntoItsNeighboursIsRefittedWhereTheyPutIt) {
-  const test::PhantomCaseId id{"tube", 5};
-  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_between_neighbours), after(id);
-  ASSERT_FALSE(before.obs[1].observed);
-  EXPECT_NE(before.obs[1].reason.find("does not fit the wire"), std::string::npos) << before.obs[1].reason;
-  expect_observed_at_truth(after, 1);
+  const Rescue r = expect_rescued_by({"tube", 5}, &imaging::DetectionParams::refit_between_neighbours, 1);
+  EXPECT_NE(r.before.obs[1].reason.find("does not fit the wire"), std::string::npos) << r.before.obs[1].reason;
   // Its neighbours stay observed.
-  EXPECT_TRUE(after.obs[0].observed) << after.obs[0].reason;
-  EXPECT_TRUE(after.obs[2].observed) << after.obs[2].reason;
+  EXPECT_TRUE(r.after.obs[0].observed) << r.after.obs[0].reason;
+  EXPECT_TRUE(r.after.obs[2].observed) << r.after.obs[2].reason;
 }
 
 // Oblique seed 2's main ring 3: refitted where rings 2 and 4 put it, it lies on its truth
@@ -419,10 +427,7 @@ TEST(PhantomCaseRefit, ARingThatSlidOntoItsNeighboursIsRefittedWhereTheyPutIt) {
 // the hysteresis' low threshold it fits closely (0.02 px²) and is observed at its truth:
 // within 1 px (measured 0.50 px) and 3 % on both diameters.
 TEST(PhantomCaseRefit, ARingWhoseFaintStrutsTheWireMapLostIsRefittedOnThem) {
-  const test::PhantomCaseId id{"oblique", 2};
-  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_on_faint_wire), after(id);
-  ASSERT_FALSE(before.obs[3].observed) << "observed without its faint wire too";
-  expect_observed_at_truth(after, 3);
+  expect_rescued_by({"oblique", 2}, &imaging::DetectionParams::refit_on_faint_wire, 3);
 }
 
 // Bifurcated-20 seed 1's main ring 4 fits at 0.28 px², loosely: its hull gave the barycenter,
@@ -453,10 +458,7 @@ TEST(PhantomCaseRefit, AMainRingUnderTheLegsIsRefittedOnTheWireTheirUntrustedFit
 // closely on the faint wire and is observed at its truth: within 1 px (measured 0.5 px) and
 // 3 % on both diameters (0.6 %).
 TEST(PhantomCaseRefit, ARingBeyondItsLastNeighbourIsRefittedBesideTheChainsLine) {
-  const test::PhantomCaseId id{"bifurcated-20", 5};
-  const DetectedCase before = detected_without(id, &imaging::DetectionParams::refit_beside_chain), after(id);
-  ASSERT_FALSE(before.obs[6].observed) << "observed without the refit beside the line";
-  expect_observed_at_truth(after, 6);
+  expect_rescued_by({"bifurcated-20", 5}, &imaging::DetectionParams::refit_beside_chain, 6);
 }
 
 // The ring fit runs on 2 threads: the answer must not depend on them.
