@@ -14,6 +14,7 @@
 #include "imaging/measure.hpp"
 #include "imaging/ring_assign.hpp"
 #include "imaging/ring_checks.hpp"
+#include "imaging/ring_deform.hpp"
 #include "imaging/ring_fit.hpp"
 #include "imaging/separation.hpp"
 #include "imaging/wire_map.hpp"
@@ -240,6 +241,19 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.model_fits = fits_closely(f, params);
     r.model_curve_px = f.curve_px;
     r.reason = status[i];
+    r.deformed_curve_px.clear();
+    // A loose fit may not span its wire; then its model deformed onto the ring's own pixels
+    // measures it (detect_stents decides which).
+    if (params.deform_loose_fits && r.reason.empty() && !r.model_fits) {
+      std::vector<Vec2> wire;
+      wire.reserve(owned[i].size());
+      for (int g : owned[i]) wire.emplace_back(g % map.width, g / map.width);
+      const DeformedRing def = deform_ring(f, ctx.projection, wire);
+      if (def.deformed) {
+        r.deformed_curve_px = def.curve_px;
+        r.deformed_center_px = def.centroid_px;
+      }
+    }
   }
 }
 
@@ -346,26 +360,33 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     const double model_dd =
         has_model ? end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt) : 0.0;
     const bool spans = model_dp >= o.proximal_diameter_px && model_dd >= o.distal_diameter_px;
+    // A loose model that does not span its wire, deformed onto it (a pressed, irregular
+    // ring): its deformed wire measures the ring (DetectionParams::deform_loose_fits).
+    const bool deformed = has_model && !r.model_fits && !spans && r.deformed_curve_px.size() >= 3;
     if (has_model)
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : "hull");
-    if (has_model && (r.model_fits || spans)) {
+                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : "hull");
+    // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
+    // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
+    auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, Measures how) {
       StentObservation m;
-      measure_stent(r.model_curve_px, std::vector<double>(r.model_curve_px.size(), 1.0), r.axis_prior_px, 0.0,
-                    params.end_band_fraction, r.sin_tilt, m);
-      // The fitted axis itself (the hull's thinnest direction is flat-bottomed for a tilted
-      // ring's elliptic caps, a few degrees off).
+      measure_stent(curve, std::vector<double>(curve.size(), 1.0), r.axis_prior_px, 0.0, params.end_band_fraction, r.sin_tilt, m);
       o.hull_px = m.hull_px;
       o.axis_direction_px = r.axis_prior_px;
       o.proximal_center_px = m.proximal_center_px;
       o.distal_center_px = m.distal_center_px;
-      o.proximal_diameter_px = model_dp;
-      o.distal_diameter_px = model_dd;
-      o.barycenter_px = r.center_px;
-      o.model_wire_px = r.model_curve_px;
-    }
+      o.proximal_diameter_px = end_width(curve, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
+      o.distal_diameter_px = end_width(curve, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+      o.barycenter_px = center;
+      o.model_wire_px = curve;
+      o.measured_by = how;
+    };
+    if (has_model && (r.model_fits || spans))
+      measure_by(r.model_curve_px, r.center_px, Measures::model);
+    else if (deformed)
+      measure_by(r.deformed_curve_px, r.deformed_center_px, Measures::deformed_model);
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

@@ -145,6 +145,15 @@ struct DetectionParams {
   /// the faint wire too, and takes that fit where it is close (ring_checks.hpp
   /// tighten_loose_fits): low-dose diameters 7.6 -> 5.4 %, 8.4 -> 3.7 %, 4.6 -> 1.2 %.
   bool tighten_loose_fits = true;
+  /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of
+  /// their pixels measured until session 7: a ring pressed irregular, tilted apex by apex —
+  /// tube distal rings pressed into the narrowing, low-dose rings with struts missing) is
+  /// deformed apex by apex onto its own wire pixels (ring_deform.hpp), and the deformed
+  /// wire gives the barycenter (its centroid) and the diameters (its end widths). Measured on
+  /// the 80 cases of seeds 1–16: 21 such rings, barycenter error mean 1.54 -> 0.47 px and
+  /// worst 5.3 -> 1.0 px (tube s15's distal ring), worst diameter 9.3 -> 1.9 % (low-dose s2
+  /// ring 1: 0.8 %); 4 of the 21 came out 0.2–0.3 px worse, none beyond 1.0 px.
+  bool deform_loose_fits = true;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid
@@ -154,6 +163,13 @@ struct DetectionParams {
   double min_ring_on_wire_for_center = 0.9;
 };
 
+/// What gave a stent's barycenter, hull and diameters.
+enum class Measures {
+  hull,            ///< its wire pixels' convex hull (the method's definition)
+  model,           ///< the fitted ring model's projected wire (a close fit, or one spanning its wire)
+  deformed_model,  ///< that model deformed apex by apex onto its wire (DetectionParams::deform_loose_fits)
+};
+
 /// Per-stent result. When `observed` is false, `reason` says why and the geometry is empty.
 struct StentObservation {
   int stent_index = -1;
@@ -161,8 +177,8 @@ struct StentObservation {
   std::string reason;               ///< "" when observed
   std::vector<Vec2> hull_px;        ///< convex hull of the wire pixels, counter-clockwise
   /// 2D barycenter. Where a ring model gives the measures (model_wire_px not empty): the
-  /// projection of the fitted model's barycenter (its wire centroid), which is what Stage 1
-  /// needs. Else the area centroid of the hull polygon (the method's definition), which
+  /// projection of the fitted model's barycenter (its wire centroid; the deformed wire's
+  /// centroid for a deformed model), which is what Stage 1 needs. Else the area centroid of the hull polygon (the method's definition), which
   /// deviates from the projected wire centroid by the hull's asymmetry: a rotated Z-ring's
   /// hull is a trapezoid with parallel sides a, b (the apex sets' widths) and height h, whose
   /// centroid sits h·(a−b)/(6(a+b)) towards the wider end.
@@ -175,9 +191,11 @@ struct StentObservation {
   std::vector<Vec2> wire_pixels_px;   ///< centres of its wire-map pixels
   /// The fitted ring model's projected wire (ring_fit.hpp), in wire order, where the model
   /// gives the barycenter, hull and diameters (a close fit, or a looser one spanning the
-  /// ring's wire, DetectionParams::max_ring_cost_px2); empty otherwise (then
-  /// they come from the wire pixels' hull, the method's definition).
+  /// ring's wire, DetectionParams::max_ring_cost_px2; deformed onto its wire, for a looser
+  /// one that does not: `measured_by`); empty otherwise (then they come from the wire
+  /// pixels' hull, the method's definition).
   std::vector<Vec2> model_wire_px;
+  Measures measured_by = Measures::hull;
   std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it
   /// For each of markers_px, the index of the expected marker it was matched to
   /// (ExpectedStent::marker_positions_mm), or −1 when only the count was known.

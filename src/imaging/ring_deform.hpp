@@ -17,9 +17,11 @@
 // d_j near zero and near its same-row neighbours' (the graft keeps apices of one row
 // together).
 //
-// Not used by detect_stents yet: on the phantoms' views its own-wire pixels (blurred band,
-// noise, the crossings of other rings) pulled the main rings' barycenters off (mean of the
-// cases' means 0.45 -> 0.51 px). It is the model the legs need (docs/imaging.md, "Open
+// detect_stents measures with it the loose fits whose rigid model does not span their wire
+// (DetectionParams::deform_loose_fits: on seeds 1–16, 21 rings, hull barycenters 1.54 px
+// off on average, deformed 0.47). Not the close fits: there its own-wire pixels (blurred
+// band, noise, the crossings of other rings) pulled the main rings' barycenters off (mean of
+// the cases' means 0.45 -> 0.51 px). It is the model the legs need (docs/imaging.md, "Open
 // problems"): on each leg ring's own truth wire it brings the rigid model's 1.05–1.54 px
 // down to 0.47–0.76 px (tests/imaging/cases/test_ring_model_truth.cpp).
 #include <vector>

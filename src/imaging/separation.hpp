@@ -36,6 +36,11 @@ struct StentRegion {
                                   ///< after a ring fit, the fitted model's projected centre
   bool model_fits = false;        ///< a ring model fits its wire closely (then center_px is the barycenter)
   std::vector<Vec2> model_curve_px;  ///< the fitted ring model's projected wire (empty without a fit)
+  /// A loose fit's model deformed apex by apex onto the ring's own wire (ring_deform.hpp;
+  /// DetectionParams::deform_loose_fits): its projected wire and that wire's centroid. Empty
+  /// where not deformed.
+  std::vector<Vec2> deformed_curve_px;
+  Vec2 deformed_center_px = Vec2::Zero();
   double s_low_mm = 0.0;     ///< its interval along the line (boundaries to neighbours)
   double s_high_mm = 0.0;
   Vec2 axis_prior_px = Vec2::UnitY();  ///< projected centerline direction over the stent

@@ -168,16 +168,11 @@ TEST(RenderedViews, FenestratedNearAp) {
 // Oblique (RAO 25 CRAN 12: the rings' axes 7–16° out of the detector plane, their apex
 // circles ellipses up to 38 px tall): the same acceptance figures.
 TEST(RenderedViews, FenestratedObliqueIsAccepted) { expect_accepted({"fenestrated-28", -25.0, 12.0, 3000.0, 0.5, 2}); }
-// Low dose: report, markers accepted; an observed stent must be the right one (a neighbour's wires would
-// move its barycenter by a good part of a stent spacing, ≥ 20 px here; 3 px is three
-// times the acceptance mean).
-TEST(RenderedViews, FenestratedLowDoseIsRightOrReported) {
-  const Figures f = run_view({"fenestrated-28", -4.0, 2.0, 150.0, 0.9, 4});
-  EXPECT_LE(f.bary_max_px, 3.0);
-  // Markers as in expect_accepted: two of them overlap in this view (4.6 px apart).
-  EXPECT_GE(f.markers_found, 0.95 * f.markers);
-  EXPECT_EQ(f.markers_false, 0);
-}
+// Low dose (150 photons/px, blur 0.9 px): the same acceptance figures since session 7, the
+// loose fits measured by their deformed models (before: 1.08 / 1.83 px, 3.65 %, with the
+// hull of the loose fits that did not span their wire; now 0.38 / 0.55 px, 1.76 %). Two
+// markers overlap in this view (4.6 px apart).
+TEST(RenderedViews, FenestratedLowDoseIsAccepted) { expect_accepted({"fenestrated-28", -4.0, 2.0, 150.0, 0.9, 4}); }
 
 // KNOWN TO FAIL (docs/imaging.md, "Open problems"): the bifurcated device, whose legs lie
 // side by side and whose 168 mm do not fit the 155 mm field of view at this magnification:

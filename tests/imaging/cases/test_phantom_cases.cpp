@@ -291,14 +291,17 @@ TEST_P(PhantomCaseDetection, ObservedStentsAreTheRightOnesAndTheOthersSayWhy) {
 // apparent diameters within 3 %, ≥ 95 % of the markers of the observed stents within 1 px
 // (markers of a stent reported not observed have no hull to be assigned to). On low-dose
 // the issue asks for the same figures to be reported (the row printed here and in
-// docs/imaging.md) — with 150 photons/px the wire map loses whole struts; there the safety
-// test above is what must hold.
+// docs/imaging.md) — with 150 photons/px the wire map loses whole struts. Since session 7
+// (the loose fits measured by their deformed model) the barycenter and diameter figures
+// hold there too and are asserted on the fixture's seeds (at seeds 6–16 on all but low-dose
+// s9: 1.31 px, 5.71 %, a loose model spanning its wire); the markers are reported (low-dose
+// s1: one 1.5 px off, within its radius).
 TEST_P(PhantomCaseDetection, ObservedStentsMeetTheIssueAccuracy) {
   const CaseFigures f = evaluate(GetParam());
   std::printf("%s\n", f.row.c_str());
-  if (GetParam().preset == "low-dose") GTEST_SKIP() << "low-dose: figures reported, not asserted: " << f.row;
   EXPECT_LE(f.bary_mean_px, 1.0);
   EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
+  if (GetParam().preset == "low-dose") GTEST_SKIP() << "low-dose: marker figures reported, not asserted: " << f.row;
   if (f.markers_on_observed > 0) EXPECT_GE(f.markers_found_on_observed, 0.95 * f.markers_on_observed);
 }
 
@@ -381,9 +384,9 @@ TEST(PhantomCaseSpacing, ARingOffItsPlaceBetweenItsNeighboursIsNotObserved) {
 }
 
 // The case detected with one of the detector's switches off.
-DetectedCase detected_without(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag) {
+DetectedCase detected_without(const test::PhantomCaseId& id, std::initializer_list<bool imaging::DetectionParams::*> flags) {
   imaging::DetectionParams params;
-  params.*flag = false;
+  for (bool imaging::DetectionParams::*flag : flags) params.*flag = false;
   return DetectedCase(id, {}, params);
 }
 
@@ -404,7 +407,7 @@ struct Rescue {
   DetectedCase before, after;
 };
 Rescue expect_rescued_by(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag, std::size_t i) {
-  Rescue r{detected_without(id, flag), DetectedCase(id)};
+  Rescue r{detected_without(id, {flag}), DetectedCase(id)};
   EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without the rescue";
   expect_observed_at_truth(r.after, i);
   return r;
@@ -435,11 +438,36 @@ TEST(PhantomCaseRefit, ARingWhoseFaintStrutsTheWireMapLostIsRefittedOnThem) {
 // wire it fits at 0.01 px² and its model gives the measures: within 1 px (measured 0.22 px).
 TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
   const test::PhantomCaseId id{"bifurcated-20", 1};
-  const DetectedCase before = detected_without(id, &imaging::DetectionParams::tighten_loose_fits), after(id);
+  const DetectedCase before = detected_without(
+                         id, {&imaging::DetectionParams::tighten_loose_fits, &imaging::DetectionParams::deform_loose_fits}),
+                     after(id);
   ASSERT_TRUE(before.obs[4].observed) << before.obs[4].reason;
-  EXPECT_TRUE(before.obs[4].model_wire_px.empty()) << "measured by its model without the refit already";
+  EXPECT_EQ(before.obs[4].measured_by, imaging::Measures::hull) << "measured by its model without the refit already";
   expect_observed_at_truth(after, 4);
-  EXPECT_FALSE(after.obs[4].model_wire_px.empty()) << "not measured by its model";
+  EXPECT_EQ(after.obs[4].measured_by, imaging::Measures::model) << "not measured by its fitted model";
+}
+
+// A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
+// hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
+// low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
+// onto its own wire, the model measures them within the issue's 1 px and 3 % (measured 0.61
+// px and 0.54 %; 0.14 px and 0.78 %).
+TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedModel) {
+  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"tube", 4}, std::size_t{7}}, {test::PhantomCaseId{"low-dose", 2}, 1}}) {
+    SCOPED_TRACE(id.name());
+    const DetectedCase hull = detected_without(id, {&imaging::DetectionParams::deform_loose_fits}), deformed(id);
+    ASSERT_TRUE(hull.obs[i].observed) << hull.obs[i].reason;
+    EXPECT_EQ(hull.obs[i].measured_by, imaging::Measures::hull);
+    const auto& ts = hull.truth.stents[i];
+    const test::ProjectedStentTruth t =
+        test::project_stent_truth(hull.camera, ts.points_mm, ts.barycenter_mm, ts.axis, hull.params.end_band_fraction);
+    const double hull_px = (hull.obs[i].barycenter_px - t.barycenter_px).norm();
+    const double hull_rel = std::max(std::abs(hull.obs[i].proximal_diameter_px / t.proximal_px - 1.0),
+                                     std::abs(hull.obs[i].distal_diameter_px / t.distal_px - 1.0));
+    EXPECT_TRUE(hull_px > 1.0 || hull_rel > 0.03) << "the hull already met the issue's figures: " << hull_px << " px, " << hull_rel;
+    EXPECT_EQ(deformed.obs[i].measured_by, imaging::Measures::deformed_model);
+    expect_observed_at_truth(deformed, i);
+  }
 }
 
 // Low-dose seed 5's main ring 5 lies under the legs' fits, so only a close fit of it is
