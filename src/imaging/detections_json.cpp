@@ -20,6 +20,15 @@ nlohmann::json vecs(const std::vector<Vec2>& ps) {
 
 }  // namespace
 
+const char* measures_name(Measures m) {
+  switch (m) {
+    case Measures::hull: return "hull";
+    case Measures::model: return "ring model";
+    case Measures::deformed_model: return "deformed ring model";
+  }
+  return "hull";
+}
+
 void write_detections_json(const std::string& path, const std::string& image, int width_px, int height_px,
                            const std::vector<StentObservation>& observations) {
   nlohmann::json j;
@@ -45,6 +54,7 @@ void write_detections_json(const std::string& path, const std::string& image, in
       s["markers_px"] = vecs(o.markers_px);
       s["marker_indices"] = o.marker_indices;  // expected marker of each, −1 if only counted
       s["wire_pixel_count"] = o.wire_pixels_px.size();
+      s["measured_by"] = measures_name(o.measured_by);
     }
     s["markers_expected"] = o.markers_expected;
     stents.push_back(std::move(s));

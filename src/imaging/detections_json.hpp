@@ -9,16 +9,23 @@
 //                   "proximal_center_px": [u, v], "distal_center_px": [u, v],
 //                   "hull_px": [[u, v], ...], "markers_px": [[u, v], ...],
 //                   "marker_indices": [j, ...], "wire_pixel_count": n,
+//                   "measured_by": "hull" | "ring model" | "deformed ring model",
 //                   "markers_expected": m } ] }
 // marker_indices[k]: the device marker (own markers, then each fenestration's) that
 // markers_px[k] is, −1 when the context gave only the count; markers_expected: how many the
-// device puts on the stent (written for every stent, observed or not).
+// device puts on the stent (written for every stent, observed or not); measured_by: what
+// gave the barycenter, hull and diameters (StentObservation::measured_by; added in session
+// 7, an optional key that version-1 readers may ignore: the hull is the method's definition,
+// a ring model's centre is the projected wire centroid Stage 1 back-projects).
 #include <string>
 #include <vector>
 
 #include "imaging/detection.hpp"
 
 namespace evar::imaging {
+
+/// The JSON name of a Measures value ("hull", "ring model", "deformed ring model").
+const char* measures_name(Measures m);
 
 /// Writes the detections to `path`. Throws evar::Error if the file cannot be written.
 void write_detections_json(const std::string& path, const std::string& image, int width_px, int height_px,

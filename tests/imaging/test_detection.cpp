@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "carm/camera.hpp"
@@ -10,6 +14,7 @@
 #include "imaging/debug_image.hpp"
 #include "io/json_io.hpp"
 #include "imaging/detection.hpp"
+#include "imaging/detections_json.hpp"
 #include "imaging/measure.hpp"
 #include "synthetic.hpp"
 
@@ -503,4 +508,33 @@ TEST(DetectStents, TwoMarkersOverlappingInProjectionAreBothFound) {
     // twist (0.1° steps: 0.02 px at this radius).
     EXPECT_LT((obs[0].markers_px[k] - sc.stents[0].markers_px[static_cast<std::size_t>(j)]).norm(), 1.0) << "marker " << j;
   }
+}
+
+// The detections file: every stent in device order, a reason for one not observed, the
+// geometry and what measured it for one observed (a reader must know whether the barycenter
+// is a hull's area centroid or a ring model's wire centroid).
+TEST(DetectionsJson, WritesEveryStentWithItsStatusAndWhatMeasuredIt) {
+  std::vector<imaging::StentObservation> obs(3);
+  for (int i = 0; i < 3; ++i) obs[static_cast<std::size_t>(i)].stent_index = i;
+  obs[0].observed = true;
+  obs[0].barycenter_px = Vec2(10.5, 20.25);
+  obs[0].measured_by = imaging::Measures::deformed_model;
+  obs[0].hull_px = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
+  obs[1].reason = "its wires merge with those of stent 0";
+  obs[2].observed = true;
+  obs[2].markers_expected = 2;
+  const std::string path = (std::filesystem::temp_directory_path() / "evar_detections_test.json").string();
+  imaging::write_detections_json(path, "view0.png", 64, 48, obs);
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("format"), "evardeploy-detections/1");
+  ASSERT_EQ(j.at("stents").size(), 3u);
+  EXPECT_EQ(j["stents"][0].at("measured_by"), "deformed ring model");
+  EXPECT_DOUBLE_EQ(j["stents"][0].at("barycenter_px")[1].get<double>(), 20.25);
+  EXPECT_EQ(j["stents"][1].at("status"), "not observed");
+  EXPECT_EQ(j["stents"][1].at("reason"), obs[1].reason);
+  EXPECT_FALSE(j["stents"][1].contains("measured_by"));
+  EXPECT_EQ(j["stents"][2].at("measured_by"), "hull");
+  EXPECT_EQ(j["stents"][2].at("markers_expected"), 2);
+  std::filesystem::remove(path);
 }
