@@ -135,6 +135,14 @@ struct DetectionParams {
   /// the line filter strings struts of neighbouring rings seen obliquely into one "line".
   /// On the phantoms: 8 more rings, every one within 0.5 px (oblique s2, s3; low dose).
   bool refit_on_faint_wire = true;
+  /// ... where such a refit on the faint wire is trusted: its cost at most this (px²) and
+  /// min_ring_on_wire_for_center on its own wire (under the legs' rings: max_ring_cost_px2).
+  /// The faint wire holds noise pixels, so a slightly looser fit than on the wire map is still
+  /// on its ring. Measured on the 80 cases of seeds 1–16 (faint-wire refits with ≥ 90 % on
+  /// their own wire): every refit at 0.20–0.27 px² lay within 0.35 px of its truth (6, all
+  /// low dose), the cheapest ones off their ring (1.1–2.8 px) cost 0.44–0.51 px²; in session
+  /// 5 one 2.1 px off cost 0.32 px². 0.25 keeps clear of that one.
+  double max_faint_refit_cost_px2 = 0.25;
   /// A ring placed by neighbours on one side only (the chain's straight line extrapolated)
   /// whose refits there are refused is refitted once more on the faint wire at the same place
   /// along the chain but at its first fit's offset across it: the device bends where the

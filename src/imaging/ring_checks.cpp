@@ -156,9 +156,13 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty() && std::abs(off_mm) > slack)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          if (why.empty() && (faint || needs_close_fit[i]) && !fits_closely(refit, params))
-            why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ",
-                      fixed(params.max_ring_cost_px2, 2), " px²");
+          // Under the legs a close fit; on the faint wire alone nearly one
+          // (DetectionParams::max_faint_refit_cost_px2).
+          const double max_cost = needs_close_fit[i] ? params.max_ring_cost_px2 : params.max_faint_refit_cost_px2;
+          if (why.empty() && (faint || needs_close_fit[i]) &&
+              !(refit.cost <= max_cost && refit.on_own_wire >= params.min_ring_on_wire_for_center))
+            why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ", fixed(max_cost, 2),
+                      " px²");
           log::debug("ring fit: stent ", i, " refitted between its neighbours", faint ? " on the faint wire too" : "",
                      attempt == 2 ? ", at its first fit's offset across the chain" : "",
                      ": cost ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",

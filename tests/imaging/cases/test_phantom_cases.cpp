@@ -294,7 +294,7 @@ TEST_P(PhantomCaseDetection, ObservedStentsAreTheRightOnesAndTheOthersSayWhy) {
 // docs/imaging.md) — with 150 photons/px the wire map loses whole struts. Since session 7
 // (the loose fits measured by their deformed model) the barycenter and diameter figures
 // hold there too and are asserted on the fixture's seeds (at seeds 6–16 on all but low-dose
-// s9: 1.31 px, 5.71 %, a loose model spanning its wire); the markers are reported (low-dose
+// s9: 5.71 %, its ring 0 a loose model spanning its wire); the markers are reported (low-dose
 // s1: one 1.5 px off, within its radius).
 TEST_P(PhantomCaseDetection, ObservedStentsMeetTheIssueAccuracy) {
   const CaseFigures f = evaluate(GetParam());
@@ -445,6 +445,22 @@ TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
   EXPECT_EQ(before.obs[4].measured_by, imaging::Measures::hull) << "measured by its model without the refit already";
   expect_observed_at_truth(after, 4);
   EXPECT_EQ(after.obs[4].measured_by, imaging::Measures::model) << "not measured by its fitted model";
+}
+
+// The faint-wire refits' own cost bound (DetectionParams::max_faint_refit_cost_px2, 0.25 px²
+// by default: refits at 0.20–0.27 px² lay within 0.35 px of their truth on seeds 1–16, at
+// low-dose s9, s11 and s13 below 0.25). Low-dose seed 3's main ring 2: its refits on the wire
+// map sit on 79–82 % of their model (struts lost), the one on the faint wire beside the
+// chain's line on 97 % at 0.27 px². Refused with the bound at the close fit's 0.2 (and at
+// the default), observed at its truth with it at 0.3 (measured 0.32 px, 0.4 %).
+TEST(PhantomCaseRefit, ARefitOnTheFaintWireIsTrustedWithinItsOwnCostBound) {
+  const test::PhantomCaseId id{"low-dose", 3};
+  imaging::DetectionParams strict, loose;
+  strict.max_faint_refit_cost_px2 = strict.max_ring_cost_px2;
+  loose.max_faint_refit_cost_px2 = 0.3;
+  const DetectedCase before(id, {}, strict), after(id, {}, loose);
+  EXPECT_FALSE(before.obs[2].observed) << "observed with the close-fit bound already";
+  expect_observed_at_truth(after, 2);
 }
 
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
