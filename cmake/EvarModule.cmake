@@ -36,16 +36,30 @@ endfunction()
 set(EVAR_PHANTOM_CASES_DIR ${CMAKE_BINARY_DIR}/phantom-cases)
 set(EVAR_PHANTOM_PRESETS bifurcated-20 fenestrated tube oblique low-dose)
 set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
+# Single cases beyond that grid (preset:seed), for tests of what only they show
+# (low-dose:18: a chain the wire places a spacing off and its markers put right;
+# fenestrated:18: a loose ring off its place that held its close neighbour's refit off).
+set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 fenestrated:18)
+
+function(evar_add_phantom_case preset seed)
+  add_test(NAME phantom_case.${preset}.s${seed}
+    COMMAND $<TARGET_FILE:evardeploy> phantom --preset ${preset} --seed ${seed}
+            -o ${EVAR_PHANTOM_CASES_DIR}/${preset}-s${seed}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(phantom_case.${preset}.s${seed} PROPERTIES FIXTURES_SETUP phantom_cases TIMEOUT 300)
+endfunction()
 
 function(evar_add_phantom_cases)
   foreach(preset IN LISTS EVAR_PHANTOM_PRESETS)
     foreach(seed IN LISTS EVAR_PHANTOM_SEEDS)
-      add_test(NAME phantom_case.${preset}.s${seed}
-        COMMAND $<TARGET_FILE:evardeploy> phantom --preset ${preset} --seed ${seed}
-                -o ${EVAR_PHANTOM_CASES_DIR}/${preset}-s${seed}
-        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-      set_tests_properties(phantom_case.${preset}.s${seed} PROPERTIES FIXTURES_SETUP phantom_cases TIMEOUT 300)
+      evar_add_phantom_case(${preset} ${seed})
     endforeach()
+  endforeach()
+  foreach(extra IN LISTS EVAR_PHANTOM_EXTRA_CASES)
+    string(REPLACE ":" ";" _parts "${extra}")
+    list(GET _parts 0 _preset)
+    list(GET _parts 1 _seed)
+    evar_add_phantom_case(${_preset} ${_seed})
   endforeach()
 endfunction()
 

@@ -153,9 +153,28 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           // (bifurcated-20 s9 ring 4: 0.13 px² 3.2 px proximal, refitted 0.06 px² 0.74 mm
           // off its place, 3.0 px distal of its truth).
           const double slack = first_fit_close ? 0.5 * params.spacing_slack_mm : params.spacing_slack_mm;
-          if (why.empty() && std::abs(off_mm) > slack)
-            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
-                      first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
+          if (why.empty() && std::abs(off_mm) > slack) {
+            // Placed between a close neighbour and a loose one, a refit that fits closely off
+            // that place may show the loose neighbour off its own (fenestrated s18: ring 3 at
+            // 0.55 px², 5.9 px off, put ring 4's refit at 0.00 px² and on its truth 0.8 mm off
+            // the middle): then its place by the close side alone decides, and the loose
+            // neighbour faces the spacing check against it next.
+            double off_close_side = off_mm;
+            if (place.neighbours == 3 && !first_fit_close && fits_closely(refit, params)) {
+              std::vector<char> close_only = trusted;
+              for (const long side : {-1L, 1L}) {
+                const long m = static_cast<long>(k) + side;
+                const std::size_t j = static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)]);
+                if (!fits_closely(fits[j], params)) close_only[j] = 0;
+              }
+              const SpacingPlace one_side = place_between(ctx, fits, b, k, close_only);
+              if (one_side.known && one_side.neighbours < 3)
+                off_close_side = (refit.center_mm - one_side.center_mm).dot(one_side.dir);
+            }
+            if (std::abs(off_close_side) > slack)
+              why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
+                        first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
+          }
           // Under the legs a close fit; on the faint wire alone nearly one
           // (DetectionParams::max_faint_refit_cost_px2).
           const double max_cost = needs_close_fit[i] ? params.max_ring_cost_px2 : params.max_faint_refit_cost_px2;

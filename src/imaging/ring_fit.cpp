@@ -784,15 +784,23 @@ void assign_leg_lines(const DetectionContext& ctx, const std::vector<std::size_t
   } while (legs.size() <= perm.size() && std::next_permutation(perm.begin(), perm.end()));
 }
 
+// A chain's place is checked by its markers even where the wire prefers one place by up to
+// this (px², summed over the chain): at low dose a chain one spacing proximal of its wire
+// scored 0.92 px² better than the right place (low-dose s18: its distal ring's faint wire
+// under the legs' gates against its proximal ring on no wire), while its markers lay all
+// on blobs at the right place and on none at the chosen one.
+constexpr double kMarkersOverrulePx2 = 3.0;
+
 // Where the wire alone does not tell a chain's place from one a whole number of stents
 // away (`places`: scan_chain's best and alternatives), its markers may: the place within
-// kAmbiguousPx2 of the best whose predicted markers have blobs, at least half of them and 2
-// more than at any other such place. Its index in `places`, or −1.
+// `max_margin` (px²) of the best whose predicted markers have blobs, at least half of them
+// and 2 more than at any other such place. Its index in `places`, or −1.
 int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
-                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
+                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm,
+                     double max_margin) {
   int expected = 0, best = -1, second = -1, chosen = -1;
   for (std::size_t q = 0; q < places.size(); ++q) {
-    if (places[q].margin >= kAmbiguousPx2) continue;
+    if (places[q].margin >= max_margin) continue;
     const int support = marker_support(ctx, branch.stents, path_index, places[q].starts, blobs, match_mm, &expected);
     log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
                fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs");
@@ -903,8 +911,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
                  " px²");
       bool anchored = false;
       std::vector<Vec2> starts_on_line = places.empty() ? std::vector<Vec2>{} : places.front().starts_on_line;
-      if (ambiguity < kAmbiguousPx2 && !marker_blobs.empty()) {
-        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm);
+      if (!marker_blobs.empty()) {
+        // Ambiguous: the markers settle the place. Not: they may still overrule the wire's
+        // choice by a margin it holds only narrowly (kMarkersOverrulePx2).
+        const double max_margin = ambiguity < kAmbiguousPx2 ? kAmbiguousPx2 : kMarkersOverrulePx2;
+        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm, max_margin);
+        if (q > 0 && ambiguity >= kAmbiguousPx2)
+          log::debug("ring fit: branch ", ctx.branches[b].id, " moved by its markers from the wire's best place");
         if (q >= 0) {
           anchored = true;
           starts = places[static_cast<std::size_t>(q)].starts;

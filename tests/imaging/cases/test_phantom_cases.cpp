@@ -463,6 +463,42 @@ TEST(PhantomCaseRefit, ARefitOnTheFaintWireIsTrustedWithinItsOwnCostBound) {
   expect_observed_at_truth(after, 2);
 }
 
+// Low-dose seed 18 (generated for this test: cmake/EvarModule.cmake's extra cases): the wire
+// puts the main body's chain one spacing proximal of its rings, 0.92 px² better than the
+// right place (its distal ring's faint wire under the legs' gates against its proximal ring
+// on no wire) — unambiguous by the wire's margin, and every observed ring was then its
+// proximal neighbour's, 47.5 px off with 93.6 % of its wire another's (session 6). Its
+// markers lie on blobs only at the right place (4 of 4, none at the chosen one), and they
+// overrule the wire's choice up to 3 px² (ring_fit.cpp, kMarkersOverrulePx2): every observed
+// stent is then the right one and its markers are found.
+TEST(PhantomCasePlace, AChainTheWirePlacesASpacingOffIsPlacedByItsMarkers) {
+  const test::PhantomCaseId id{"low-dose", 18};
+  const CaseFigures f = evaluate(id);
+  std::printf("%s\n", f.row.c_str());
+  EXPECT_GT(f.observed, 0);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+  EXPECT_GE(f.markers_found_on_observed, 4);
+}
+
+// Fenestrated seed 18 (an extra fixture case): ring 3 fits loosely (0.55 px²) 5.9 px off
+// its truth, and ring 4's refit between rings 3 and 5 — 0.00 px², 100 % on its own wire, on
+// its truth — sat 0.8 mm off their middle and was refused, so ring 3 was never checked
+// against it (session 6: 5 of 6 observed, 1.33 px mean, 3.9 %: the accuracy failed).
+// Placed by its close side alone (ring 5) the refit is at its place; ring 3 is then refused
+// between rings 2 and 4 and refitted there.
+TEST(PhantomCaseRefit, ACloseRefitOffAPlaceALooseNeighbourGaveItIsPlacedByItsCloseSide) {
+  const test::PhantomCaseId id{"fenestrated", 18};
+  const DetectedCase dc(id);
+  for (std::size_t i = 0; i < dc.obs.size(); ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  expect_observed_at_truth(dc, 4);
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
