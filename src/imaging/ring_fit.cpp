@@ -913,9 +913,12 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       std::vector<Vec2> starts_on_line = places.empty() ? std::vector<Vec2>{} : places.front().starts_on_line;
       if (!marker_blobs.empty()) {
         // Ambiguous: the markers settle the place. Not: they may still overrule the wire's
-        // choice by a margin it holds only narrowly (kMarkersOverrulePx2).
-        const double max_margin = ambiguity < kAmbiguousPx2 ? kAmbiguousPx2 : kMarkersOverrulePx2;
-        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm, max_margin);
+        // choice by a margin it holds only narrowly. Either way the places within
+        // kMarkersOverrulePx2 of the best are compared (the right one may score worse than a
+        // second wrong one: bifurcated-20 s18, the best one spacing proximal, the next one
+        // two, the right one 0.9 px² behind).
+        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm,
+                                       kMarkersOverrulePx2);
         if (q > 0 && ambiguity >= kAmbiguousPx2)
           log::debug("ring fit: branch ", ctx.branches[b].id, " moved by its markers from the wire's best place");
         if (q >= 0) {

@@ -482,6 +482,21 @@ TEST(PhantomCasePlace, AChainTheWirePlacesASpacingOffIsPlacedByItsMarkers) {
   EXPECT_GE(f.markers_found_on_observed, 4);
 }
 
+// Bifurcated-20 seed 18 (the same deployment at full dose, an extra fixture case): there the
+// wire's best place is one spacing proximal, the second best two, both ambiguous (0.35 px²
+// apart), and the right one 0.52 px² behind — outside the ambiguous places' 0.5 px², so the
+// main body was refused whole as "ambiguous" (session 6). The markers compare every place
+// within 3 px² and find theirs on blobs (4 of 4) only at the right one: the main body is
+// observed, every ring at its truth.
+TEST(PhantomCasePlace, TheMarkersFindTheRightPlaceBeyondTheAmbiguousOnes) {
+  const test::PhantomCaseId id{"bifurcated-20", 18};
+  const DetectedCase dc(id);
+  for (int i : {0, 1, 2, 3, 4, 5, 6}) expect_observed_at_truth(dc, static_cast<std::size_t>(i));
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+}
+
 // Fenestrated seed 18 (an extra fixture case): ring 3 fits loosely (0.55 px²) 5.9 px off
 // its truth, and ring 4's refit between rings 3 and 5 — 0.00 px², 100 % on its own wire, on
 // its truth — sat 0.8 mm off their middle and was refused, so ring 3 was never checked
