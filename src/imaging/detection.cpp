@@ -370,23 +370,26 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
                  fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
-    auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, Measures how) {
+    auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, double dp, double dd, Measures how) {
       StentObservation m;
       measure_stent(curve, std::vector<double>(curve.size(), 1.0), r.axis_prior_px, 0.0, params.end_band_fraction, r.sin_tilt, m);
       o.hull_px = m.hull_px;
       o.axis_direction_px = r.axis_prior_px;
       o.proximal_center_px = m.proximal_center_px;
       o.distal_center_px = m.distal_center_px;
-      o.proximal_diameter_px = end_width(curve, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
-      o.distal_diameter_px = end_width(curve, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+      o.proximal_diameter_px = dp;
+      o.distal_diameter_px = dd;
       o.barycenter_px = center;
       o.model_wire_px = curve;
       o.measured_by = how;
     };
     if (has_model && (r.model_fits || spans))
-      measure_by(r.model_curve_px, r.center_px, Measures::model);
+      measure_by(r.model_curve_px, r.center_px, model_dp, model_dd, Measures::model);
     else if (deformed)
-      measure_by(r.deformed_curve_px, r.deformed_center_px, Measures::deformed_model);
+      measure_by(r.deformed_curve_px, r.deformed_center_px,
+                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
+                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt),
+                 Measures::deformed_model);
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

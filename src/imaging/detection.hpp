@@ -186,8 +186,8 @@ struct StentObservation {
   std::vector<Vec2> hull_px;        ///< convex hull of the wire pixels, counter-clockwise
   /// 2D barycenter. Where a ring model gives the measures (model_wire_px not empty): the
   /// projection of the fitted model's barycenter (its wire centroid; the deformed wire's
-  /// centroid for a deformed model), which is what Stage 1 needs. Else the area centroid of the hull polygon (the method's definition), which
-  /// deviates from the projected wire centroid by the hull's asymmetry: a rotated Z-ring's
+  /// centroid for a deformed model), which is what Stage 1 needs. Else the area centroid of
+  /// the hull polygon (the method's definition), which deviates from the projected wire centroid by the hull's asymmetry: a rotated Z-ring's
   /// hull is a trapezoid with parallel sides a, b (the apex sets' widths) and height h, whose
   /// centroid sits h·(a−b)/(6(a+b)) towards the wider end.
   Vec2 barycenter_px = Vec2::Zero();

@@ -56,6 +56,21 @@ SpacingPlace place_between(const DetectionContext& ctx, const std::vector<RingFi
   return out;
 }
 
+// Where ring k of branch b belongs by its close neighbours alone, when `place` has
+// neighbours on both sides and one of them fits only loosely (else not known).
+SpacingPlace place_by_close_side(const DetectionContext& ctx, const DetectionParams& params, const std::vector<RingFit>& fits,
+                                 const BranchContext& b, std::size_t k, const std::vector<char>& trusted,
+                                 const SpacingPlace& place) {
+  if (place.neighbours != 3) return {};
+  std::vector<char> close_only = trusted;
+  for (const std::size_t m : {k - 1, k + 1}) {
+    const std::size_t j = static_cast<std::size_t>(b.stents[m]);
+    if (!fits_closely(fits[j], params)) close_only[j] = 0;
+  }
+  const SpacingPlace one_side = place_between(ctx, fits, b, k, close_only);
+  return one_side.known && one_side.neighbours < 3 ? one_side : SpacingPlace{};
+}
+
 }  // namespace
 
 std::string ring_status(const RingFit& f, const DetectionParams& params) {
@@ -123,6 +138,12 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         if (!place.known || place.neighbours <= tried_with[i]) continue;
         tried_with[i] = place.neighbours;
         const bool first_fit_close = fits_closely(f, params);
+        // Placed between a close neighbour and a loose one, a refit that fits closely off
+        // that place may show the loose neighbour off its own (fenestrated s18: ring 3 at
+        // 0.55 px², 5.9 px off, put ring 4's refit at 0.00 px² and on its truth 0.8 mm off
+        // the middle): then its place by the close side alone decides, and the loose
+        // neighbour faces the spacing check against it next.
+        const SpacingPlace close_side = first_fit_close ? SpacingPlace{} : place_by_close_side(ctx, params, fits, b, k, trusted, place);
         // The wire of the trusted rings and of other branches' rings is not its own; a refused
         // neighbour's fit may lie on it (oblique s5: rings 5 and 6 fitted 9–22 px off over ring 4).
         // Under the legs, whose fits are not trusted and lie on its struts as often as on their
@@ -153,33 +174,15 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           // (bifurcated-20 s9 ring 4: 0.13 px² 3.2 px proximal, refitted 0.06 px² 0.74 mm
           // off its place, 3.0 px distal of its truth).
           const double slack = first_fit_close ? 0.5 * params.spacing_slack_mm : params.spacing_slack_mm;
-          if (why.empty() && std::abs(off_mm) > slack) {
-            // Placed between a close neighbour and a loose one, a refit that fits closely off
-            // that place may show the loose neighbour off its own (fenestrated s18: ring 3 at
-            // 0.55 px², 5.9 px off, put ring 4's refit at 0.00 px² and on its truth 0.8 mm off
-            // the middle): then its place by the close side alone decides, and the loose
-            // neighbour faces the spacing check against it next.
-            double off_close_side = off_mm;
-            if (place.neighbours == 3 && !first_fit_close && fits_closely(refit, params)) {
-              std::vector<char> close_only = trusted;
-              for (const long side : {-1L, 1L}) {
-                const long m = static_cast<long>(k) + side;
-                const std::size_t j = static_cast<std::size_t>(b.stents[static_cast<std::size_t>(m)]);
-                if (!fits_closely(fits[j], params)) close_only[j] = 0;
-              }
-              const SpacingPlace one_side = place_between(ctx, fits, b, k, close_only);
-              if (one_side.known && one_side.neighbours < 3)
-                off_close_side = (refit.center_mm - one_side.center_mm).dot(one_side.dir);
-            }
-            if (std::abs(off_close_side) > slack)
-              why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
-                        first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          }
+          const bool off_close_side = !close_side.known || !fits_closely(refit, params) ||
+                                      std::abs((refit.center_mm - close_side.center_mm).dot(close_side.dir)) > slack;
+          if (why.empty() && std::abs(off_mm) > slack && off_close_side)
+            why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
+                      first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
           // Under the legs a close fit; on the faint wire alone nearly one
           // (DetectionParams::max_faint_refit_cost_px2).
           const double max_cost = needs_close_fit[i] ? params.max_ring_cost_px2 : params.max_faint_refit_cost_px2;
-          if (why.empty() && (faint || needs_close_fit[i]) &&
-              !(refit.cost <= max_cost && refit.on_own_wire >= params.min_ring_on_wire_for_center))
+          if (why.empty() && (faint || needs_close_fit[i]) && !fits_closely(refit, params, max_cost))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ", fixed(max_cost, 2),
                       " px²");
           log::debug("ring fit: stent ", i, " refitted between its neighbours", faint ? " on the faint wire too" : "",

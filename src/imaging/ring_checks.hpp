@@ -14,11 +14,12 @@
 
 namespace evar::imaging {
 
-/// Whether the fit is close: mean truncated squared distance at most max_ring_cost_px2 and
-/// at least min_ring_on_wire_for_center of its model on its own wire. A close fit's model
-/// gives the ring's measures; some places trust only a close fit.
-inline bool fits_closely(const RingFit& f, const DetectionParams& params) {
-  return f.cost <= params.max_ring_cost_px2 && f.on_own_wire >= params.min_ring_on_wire_for_center;
+/// Whether the fit is close: mean truncated squared distance at most `max_cost_px2`
+/// (default max_ring_cost_px2) and at least min_ring_on_wire_for_center of its model on its
+/// own wire. A close fit's model gives the ring's measures; some places trust only a close fit.
+inline bool fits_closely(const RingFit& f, const DetectionParams& params, double max_cost_px2 = -1.0) {
+  return f.cost <= (max_cost_px2 >= 0.0 ? max_cost_px2 : params.max_ring_cost_px2) &&
+         f.on_own_wire >= params.min_ring_on_wire_for_center;
 }
 
 /// Why a fitted ring is not trusted, or "" (then it is observed, unless its device check

@@ -784,23 +784,23 @@ void assign_leg_lines(const DetectionContext& ctx, const std::vector<std::size_t
   } while (legs.size() <= perm.size() && std::next_permutation(perm.begin(), perm.end()));
 }
 
-// A chain's place is checked by its markers even where the wire prefers one place by up to
-// this (px², summed over the chain): at low dose a chain one spacing proximal of its wire
+// The markers compare a chain's places within this (px², summed over the chain) of the
+// wire's best, ambiguous or not: at low dose a chain one spacing proximal of its wire
 // scored 0.92 px² better than the right place (low-dose s18: its distal ring's faint wire
-// under the legs' gates against its proximal ring on no wire), while its markers lay all
-// on blobs at the right place and on none at the chosen one.
-constexpr double kMarkersOverrulePx2 = 3.0;
+// under the legs' gates against its proximal ring on no wire), and on bifurcated-20 s18 the
+// right place was 0.52 px² behind two wrong ones 0.35 px² apart; the markers lay on blobs
+// at the right places only.
+constexpr double kMarkersComparePx2 = 3.0;
 
-// Where the wire alone does not tell a chain's place from one a whole number of stents
-// away (`places`: scan_chain's best and alternatives), its markers may: the place within
-// `max_margin` (px²) of the best whose predicted markers have blobs, at least half of them
-// and 2 more than at any other such place. Its index in `places`, or −1.
+// The wire alone may not tell a chain's place from one a whole number of stents away, or
+// tell it only narrowly (`places`: scan_chain's best and alternatives); its markers may:
+// the place within kMarkersComparePx2 of the best whose predicted markers have blobs, at
+// least half of them and 2 more than at any other such place. Its index in `places`, or −1.
 int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
-                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm,
-                     double max_margin) {
+                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
   int expected = 0, best = -1, second = -1, chosen = -1;
   for (std::size_t q = 0; q < places.size(); ++q) {
-    if (places[q].margin >= max_margin) continue;
+    if (places[q].margin >= kMarkersComparePx2) continue;
     const int support = marker_support(ctx, branch.stents, path_index, places[q].starts, blobs, match_mm, &expected);
     log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
                fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs");
@@ -913,12 +913,8 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       std::vector<Vec2> starts_on_line = places.empty() ? std::vector<Vec2>{} : places.front().starts_on_line;
       if (!marker_blobs.empty()) {
         // Ambiguous: the markers settle the place. Not: they may still overrule the wire's
-        // choice by a margin it holds only narrowly. Either way the places within
-        // kMarkersOverrulePx2 of the best are compared (the right one may score worse than a
-        // second wrong one: bifurcated-20 s18, the best one spacing proximal, the next one
-        // two, the right one 0.9 px² behind).
-        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm,
-                                       kMarkersOverrulePx2);
+        // choice where it holds it only narrowly.
+        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm);
         if (q > 0 && ambiguity >= kAmbiguousPx2)
           log::debug("ring fit: branch ", ctx.branches[b].id, " moved by its markers from the wire's best place");
         if (q >= 0) {
