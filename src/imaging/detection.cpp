@@ -182,7 +182,20 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     if (refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status) == 0 ||
         refuse_off_spacing(ctx, fits, params, status) == 0)
       break;
-  if (params.tighten_loose_fits) tighten_loose_fits(map, ctx, params, near_px, fits, status);
+  // Tightened rings are close neighbours, which may place a refused ring by its close side
+  // (fenestrated s24: ring 3 tightened 0.24 -> 0.02 px² places ring 4, refused next to the
+  // chain's loose last ring 5); a ring rescued so may then arbitrate a loose neighbour's
+  // tightening (tighten_loose_fits: ring 5's refit on its truth, 1.5 mm off its loose fit).
+  for (int pass = 0; pass < 2 && params.tighten_loose_fits; ++pass) {
+    if (tighten_loose_fits(map, ctx, params, near_px, fits, status) == 0) break;
+    int rescued = 0;
+    for (int round = 0; round < 3 && params.refit_between_neighbours; ++round) {
+      const int r = refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status);
+      rescued += r;
+      if (r == 0 || refuse_off_spacing(ctx, fits, params, status) == 0) break;
+    }
+    if (rescued == 0) break;
+  }
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };

@@ -71,6 +71,20 @@ SpacingPlace place_by_close_side(const DetectionContext& ctx, const DetectionPar
   return one_side.known && one_side.neighbours < 3 ? one_side : SpacingPlace{};
 }
 
+// Where stent i belongs by its branch neighbours that are trusted (`status` empty) and fit
+// closely, and the device's spacing (place_between).
+SpacingPlace spacing_place_by_close_neighbours(const DetectionContext& ctx, const DetectionParams& params,
+                                               const std::vector<RingFit>& fits, const std::vector<std::string>& status,
+                                               std::size_t i) {
+  const BranchContext& b = ctx.branches[static_cast<std::size_t>(ctx.stents[i].branch)];
+  const auto at = std::find(b.stents.begin(), b.stents.end(), static_cast<int>(i));
+  if (at == b.stents.end()) return {};
+  std::vector<char> close(fits.size(), 0);
+  for (std::size_t j = 0; j < fits.size(); ++j)
+    close[j] = j != i && fits[j].fitted && status[j].empty() && fits_closely(fits[j], params);
+  return place_between(ctx, fits, b, static_cast<std::size_t>(at - b.stents.begin()), close);
+}
+
 }  // namespace
 
 std::string ring_status(const RingFit& f, const DetectionParams& params) {
@@ -220,7 +234,23 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
     const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
     // Where it was: the trusted fit's place along the axis, to within half the slack (two
     // places on its wire, as for the refits).
-    const bool in_place = std::abs(off_mm) <= 0.5 * params.spacing_slack_mm;
+    bool in_place = std::abs(off_mm) <= 0.5 * params.spacing_slack_mm;
+    // Farther off its loose fit, the device's spacing from its close trusted neighbours
+    // decides between the two: the refit is taken within half the slack of that place when
+    // the loose fit lies beyond the slack (fenestrated s24: the chain's last ring fitted at
+    // 0.91 px² 7.5 px off, its refit at 0.00 px² 1.47 mm away, 0.04 mm from its place a
+    // spacing on from rings 3 and 4, the loose fit 1.51 mm; fenestrated s3 ring 3's refit at
+    // 0.19 px², 7.5 px off, sits 1.47 mm off its place and is not taken).
+    if (close && !in_place) {
+      const SpacingPlace place = spacing_place_by_close_neighbours(ctx, params, before, status, i);
+      if (place.known) {
+        const double refit_off_mm = (refit.center_mm - place.center_mm).dot(place.dir),
+                     first_off_mm = (f.center_mm - place.center_mm).dot(place.dir);
+        log::debug("ring fit: stent ", i, " refitted on the faint wire ", fixed(refit_off_mm, 2), " mm off its place by ",
+                   place.neighbours == 3 ? "its neighbours" : "one side", ", its loose fit ", fixed(first_off_mm, 2), " mm");
+        in_place = std::abs(refit_off_mm) <= 0.5 * params.spacing_slack_mm && std::abs(first_off_mm) > params.spacing_slack_mm;
+      }
+    }
     log::debug("ring fit: stent ", i, " (", fixed(f.cost, 2), " px²) refitted on the faint wire: ", fixed(refit.cost, 2), " px², ",
                fixed(100.0 * refit.on_own_wire, 0), " %, ", fixed(off_mm, 2), " mm along its axis from its fit",
                close && in_place ? ": taken" : "");

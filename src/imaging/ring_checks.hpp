@@ -55,8 +55,10 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
 /// hull's or a loose model's) fitted anew where it is (held within 0.2 × its height of its
 /// fitted centre) on the faint wire (refit_ring_at with the wire map's low threshold), on the
 /// wire the trusted rings and the other branches' leave. Taken where it passes ring_status,
-/// fits closely and sits within half the spacing slack of the first fit along its axis; then
-/// the model gives the measures. Main-branch rings only. Returns how many were taken.
+/// fits closely and sits within half the spacing slack of the first fit along its axis, or,
+/// farther from it, within half the slack of where its close trusted neighbours and the
+/// device's spacing put it while the first fit lies beyond the slack from there; then the
+/// model gives the measures. Main-branch rings only. Returns how many were taken.
 /// Why: a loose fit is loose mostly because the wire map lost faint struts (low dose) or
 /// the line filter took some; its hull then holds noise or misses wire (low-dose s1, s4, s8:
 /// diameters 7.6, 8.4, 4.6 % off with the hull; 5.4, 3.7, 1.2 % refitted).

@@ -514,6 +514,27 @@ TEST(PhantomCaseRefit, ACloseRefitOffAPlaceALooseNeighbourGaveItIsPlacedByItsClo
   EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
 }
 
+// Fenestrated seed 24 (an extra fixture case): the chain's last ring 5 fits loosely (0.91
+// px², 92 % on its own wire) 7.5 px off its truth, and ring 4's refit between rings 3 and 5 —
+// 0.00 px², on its truth — sat 0.8 mm off their middle; ring 3, loose too at refit time
+// (0.24 px²), could not place it by its close side, and ring 5's close refit on the faint
+// wire (0.00 px², on its truth) lay 1.47 mm off its loose fit, so was not taken (session 7:
+// 5 of 6 observed, 1.97 px mean, 7.5 px worst, 4.4 %). Tightened, ring 3 places ring 4 by
+// its close side; then rings 3 and 4 and the device's spacing put ring 5 0.04 mm from its
+// close refit and 1.51 mm from its loose fit: the refit is taken.
+TEST(PhantomCaseRefit, ALooseRingsCloseRefitFarFromItIsTakenWhereItsNeighboursSpacingPutsIt) {
+  const test::PhantomCaseId id{"fenestrated", 24};
+  const DetectedCase dc(id);
+  for (std::size_t i = 0; i < dc.obs.size(); ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  expect_observed_at_truth(dc, 4);
+  expect_observed_at_truth(dc, 5);
+  EXPECT_EQ(dc.obs[5].measured_by, imaging::Measures::model) << "ring 5 not measured by its close refit's model";
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
