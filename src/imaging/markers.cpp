@@ -59,11 +59,19 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
   cv::Mat fine = cv::Mat::zeros(dark.size(), CV_32F);  // the smallest scale's blob response
   cv::Mat fine_ratio = cv::Mat::zeros(dark.size(), CV_32F);  // and its eigenvalue ratio
   constexpr double kFine = 0.7;
+  // The responses are taken on the darkness less what is wider than a marker (a white
+  // top-hat: its opening by a disk of twice the largest scale's radius): a marker on the
+  // edge of a dark band (a vertebra's end plate) would otherwise have its Hessian stretched
+  // by the band's step and pass as no round blob (fenestrated s21: eigenvalue ratio 0.44).
+  // The centroids below stay on the darkness itself.
+  cv::Mat blobs;
+  const int tophat_px = 2 * static_cast<int>(std::ceil(2.0 * 1.4 * r0)) + 1;
+  cv::morphologyEx(dark, blobs, cv::MORPH_TOPHAT, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(tophat_px, tophat_px)));
   for (const double f : {kFine, 1.0, 1.4}) {
     const double r = std::max(1.0, f * r0);
     const double sigma = r / std::sqrt(2.0);
     cv::Mat g, dxx, dyy, dxy;
-    cv::GaussianBlur(dark, g, cv::Size(), sigma);
+    cv::GaussianBlur(blobs, g, cv::Size(), sigma);
     cv::Sobel(g, dxx, CV_32F, 2, 0, 3);
     cv::Sobel(g, dyy, CV_32F, 0, 2, 3);
     cv::Sobel(g, dxy, CV_32F, 1, 1, 3);

@@ -9,7 +9,8 @@ namespace evar::imaging {
 
 /// Marker centres (pixels) inside the band of `map`, strongest first, at most `max_count`.
 /// A marker is a local maximum of the scale-normalised Laplacian of Gaussian of the
-/// darkness (1 − normalised intensity) at sigmas r/√2 for radii r around the marker's
+/// darkness (1 − normalised intensity; less what is wider than a marker, by a white top-hat
+/// with a disk of twice the largest radius) at sigmas r/√2 for radii r around the marker's
 /// apparent radius, whose Hessian is round (eigenvalue ratio ≥ 0.5: wires, apices and
 /// crossings are elongated), suppressed only within r/2 and merged within r of a stronger
 /// one, so that two markers nearly overlapping in projection keep a maximum each; its

@@ -535,6 +535,18 @@ TEST(PhantomCaseRefit, ALooseRingsCloseRefitFarFromItIsTakenWhereItsNeighboursSp
   EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
 }
 
+// Fenestrated seed 21 (an extra fixture case): one of the four markers around ring 1's
+// renal fenestration lies on the edge of a vertebra's end plate, whose dark band stretched
+// its Hessian (eigenvalue ratio 0.44 at the finest scale, round at none): it was not a
+// candidate, 12 of 13 markers found (session 7). On the darkness less what is wider than a
+// marker (a top-hat) it is round: every marker found within 1 px, none false.
+TEST(PhantomCaseMarkers, AMarkerOnTheEdgeOfAVertebrasEndPlateIsFound) {
+  const CaseFigures f = evaluate({"fenestrated", 21});
+  EXPECT_EQ(f.markers_found, f.markers);
+  EXPECT_EQ(f.markers, 13);
+  EXPECT_EQ(f.markers_false, 0);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
