@@ -40,8 +40,9 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # (low-dose:18, bifurcated-20:18: a chain the wire places a spacing off and its markers put
 # right; fenestrated:18: a loose ring off its place that held its close neighbour's refit off;
 # fenestrated:24: the chain's loose last ring 7.5 px off, its close refit taken by the spacing;
-# fenestrated:21: a marker on the edge of a vertebra's end plate).
-set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21)
+# fenestrated:21: a marker on the edge of a vertebra's end plate; low-dose:20: no main ring
+# trusted to start the refits from).
+set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20)
 
 function(evar_add_phantom_case preset seed)
   add_test(NAME phantom_case.${preset}.s${seed}

@@ -178,6 +178,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // place (bifurcated-20 s9: ring 4 fitted 0.13 px², 3.2 px off, beside ring 3 refused until
   // refitted), which is then refitted too. Three rounds at most.
   refuse_off_spacing(ctx, fits, params, status);
+  if (params.refit_refused_in_place && refit_refused_in_place(map, ctx, params, near_px, needs_close_fit, fits, status) > 0)
+    refuse_off_spacing(ctx, fits, params, status);
   for (int round = 0; round < 3 && params.refit_between_neighbours; ++round)
     if (refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status) == 0 ||
         refuse_off_spacing(ctx, fits, params, status) == 0)

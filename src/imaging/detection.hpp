@@ -129,6 +129,12 @@ struct DetectionParams {
   /// On the phantoms the refused main rings were mostly fits slid 4–28 px onto a neighbour's
   /// wire or part of their own struts; refitted so, 12 of them came out within 0.82 px.
   bool refit_between_neighbours = true;
+  /// Before those refits, a main ring refused for too little of its model on its own wire
+  /// is refitted where it is on the faint wire, and taken where that fit is close and in
+  /// place (ring_checks.hpp refit_refused_in_place): at low dose no ring of a branch may be
+  /// trusted to start the refits from. On 123 phantom cases: 44 taken, all within 0.85 px
+  /// of their truth; low-dose s20 0 -> 3 of its 7 main rings, s18 3 -> 6.
+  bool refit_refused_in_place = true;
   /// ... and, where that refit is refused, once more on every pixel above the hysteresis'
   /// low threshold (connected to a strong one or not, straight or not), trusted only where
   /// it fits closely (max_ring_cost_px2): low dose loses faint struts from the wire map, and

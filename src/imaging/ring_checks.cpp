@@ -218,6 +218,35 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
   return rescued;
 }
 
+int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                                 double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
+                                 std::vector<std::string>& status) {
+  // The trusted rings' wire and the other branches' is not its own (as for the tightening).
+  std::vector<char> takes_wire(fits.size(), 0);
+  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
+  int rescued = 0;
+  const std::vector<RingFit> before = fits;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const RingFit& f = before[i];
+    if (!f.fitted || status[i].empty() || !f.reason.empty() || f.path < 0 || f.in_view < 0.95 || needs_close_fit[i] ||
+        (ctx.branches.size() > 1 && ctx.stents[i].branch != 0) || f.on_own_wire >= params.min_ring_on_wire)
+      continue;
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true);
+    const bool close = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params, params.max_faint_refit_cost_px2);
+    const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
+    const bool in_place = std::abs(off_mm) <= 0.5 * params.spacing_slack_mm;
+    log::debug("ring fit: stent ", i, " (", fixed(100.0 * f.on_own_wire, 0), " % on its own wire) refitted in place on the faint wire: ",
+               fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " %, ", fixed(off_mm, 2),
+               " mm along its axis from its fit, centre (", fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ")",
+               close && in_place ? ": taken" : "");
+    if (!(close && in_place)) continue;
+    fits[i] = std::move(refit);
+    status[i].clear();
+    ++rescued;
+  }
+  return rescued;
+}
+
 int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                        std::vector<RingFit>& fits, const std::vector<std::string>& status) {
   // The trusted rings' wire and the other branches' is not its own (as for the refits).

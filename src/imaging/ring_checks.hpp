@@ -51,6 +51,20 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
                              double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
                              std::vector<std::string>& status);
 
+/// A main-branch ring refused because too little of its model lies on its own wire (below
+/// min_ring_on_wire; not under another branch's rings) fitted anew where it is — held within
+/// 0.2 × its height of its fitted centre — on the faint wire (refit_ring_at with the wire
+/// map's low threshold), on the wire the trusted rings and the other branches' leave. Taken
+/// where it passes ring_status, fits closely within max_faint_refit_cost_px2 and sits within
+/// half the spacing slack of the first fit along its axis; the spacing check follows (the
+/// caller's). Returns how many were taken.
+/// Why: at low dose the wire map loses struts of every ring of a branch, and the refits
+/// between neighbours need a trusted one to start from (low-dose s20: all 7 main rings
+/// fitted within 1.3 px of their truth at 59–95 % on their own wire, none observed).
+int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                           double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
+                           std::vector<std::string>& status);
+
 /// A trusted ring fitted loosely (above max_ring_cost_px2: its measures are then its
 /// hull's or a loose model's) fitted anew where it is (held within 0.2 × its height of its
 /// fitted centre) on the faint wire (refit_ring_at with the wire map's low threshold), on the

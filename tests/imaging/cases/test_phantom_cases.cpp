@@ -547,6 +547,21 @@ TEST(PhantomCaseMarkers, AMarkerOnTheEdgeOfAVertebrasEndPlateIsFound) {
   EXPECT_EQ(f.markers_false, 0);
 }
 
+// Low-dose seed 20 (an extra fixture case): the wire map lost struts of every main ring —
+// all 7 fitted within 1.3 px of their truth, at 59–95 % on their own wire — so none was
+// trusted, and the refits between neighbours had none to start from: 0 of 20 observed
+// (session 7). Refitted where they are on the faint wire, rings 4 and 5 fit closely (0.19,
+// 0.12 px², 99 %) in place; ring 6 is then refitted between them and the device's spacing.
+TEST(PhantomCaseRefit, ARefusedRingIsRefittedInPlaceOnTheFaintWireWhereNoNeighbourIsTrusted) {
+  const Rescue r = expect_rescued_by({"low-dose", 20}, &imaging::DetectionParams::refit_refused_in_place, 4);
+  for (std::size_t i = 0; i < r.before.obs.size(); ++i) EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without it";
+  expect_observed_at_truth(r.after, 5);
+  expect_observed_at_truth(r.after, 6);
+  const CaseFigures f = evaluate({"low-dose", 20});
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
