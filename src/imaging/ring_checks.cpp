@@ -85,6 +85,15 @@ SpacingPlace spacing_place_by_close_neighbours(const DetectionContext& ctx, cons
   return place_between(ctx, fits, b, static_cast<std::size_t>(at - b.stents.begin()), close);
 }
 
+// For a main ring refitted where it is: the fitted rings whose wire is not its own — the
+// trusted ones and the other branches' (as for the refits between neighbours).
+std::vector<char> wire_not_its_own(const DetectionContext& ctx, const std::vector<RingFit>& fits,
+                                   const std::vector<std::string>& status) {
+  std::vector<char> takes_wire(fits.size(), 0);
+  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
+  return takes_wire;
+}
+
 }  // namespace
 
 std::string ring_status(const RingFit& f, const DetectionParams& params) {
@@ -218,12 +227,9 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
   return rescued;
 }
 
-int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
-                                 double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
-                                 std::vector<std::string>& status) {
-  // The trusted rings' wire and the other branches' is not its own (as for the tightening).
-  std::vector<char> takes_wire(fits.size(), 0);
-  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
+int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                           const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+  const std::vector<char> takes_wire = wire_not_its_own(ctx, fits, status);
   int rescued = 0;
   const std::vector<RingFit> before = fits;
   for (std::size_t i = 0; i < fits.size(); ++i) {
@@ -249,9 +255,7 @@ int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, cons
 
 int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                        std::vector<RingFit>& fits, const std::vector<std::string>& status) {
-  // The trusted rings' wire and the other branches' is not its own (as for the refits).
-  std::vector<char> takes_wire(fits.size(), 0);
-  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = fits[j].fitted && (status[j].empty() || ctx.stents[j].branch != 0);
+  const std::vector<char> takes_wire = wire_not_its_own(ctx, fits, status);
   int tightened = 0;
   const std::vector<RingFit> before = fits;
   for (std::size_t i = 0; i < fits.size(); ++i) {
