@@ -198,6 +198,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     }
     if (rescued == 0) break;
   }
+  if (params.refit_off_middle && !ctx.branches.empty()) refit_off_middle(map, ctx, params, near_px, needs_close_fit, fits, status);
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };

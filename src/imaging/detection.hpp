@@ -159,6 +159,12 @@ struct DetectionParams {
   /// the faint wire too, and takes that fit where it is close (ring_checks.hpp
   /// tighten_loose_fits): low-dose diameters 7.6 -> 5.4 %, 8.4 -> 3.7 %, 4.6 -> 1.2 %.
   bool tighten_loose_fits = true;
+  /// A trusted ring more than half the spacing slack off the middle of its two trusted
+  /// neighbours is refitted from that middle, and takes the refit where it is a close fit
+  /// costing less, within the slack (ring_checks.hpp refit_off_middle). On 123 phantom
+  /// cases: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px off its truth,
+  /// the other 4 within 0.04 px of their earlier error.
+  bool refit_off_middle = true;
   /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of
   /// their pixels measured until session 7: a ring pressed irregular, tilted apex by apex —
   /// tube distal rings pressed into the narrowing, low-dose rings with struts missing) is

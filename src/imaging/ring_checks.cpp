@@ -253,6 +253,40 @@ int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, cons
   return rescued;
 }
 
+int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                     const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits, const std::vector<std::string>& status) {
+  int moved = 0;
+  const std::vector<RingFit> before = fits;  // every ring judged against its neighbours as they stood
+  std::vector<char> trusted(fits.size(), 0);
+  for (std::size_t i = 0; i < fits.size(); ++i) trusted[i] = fits[i].fitted && status[i].empty();
+  const BranchContext& b = ctx.branches[0];
+  for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(b.stents[k]);
+    if (!trusted[i] || needs_close_fit[i] || before[i].path < 0) continue;
+    const SpacingPlace place = place_between(ctx, before, b, k, trusted);
+    if (!place.known || place.neighbours != 3) continue;
+    const RingFit& f = before[i];
+    const double first_off_mm = (f.center_mm - place.center_mm).dot(place.dir);
+    if (std::abs(first_off_mm) <= 0.5 * params.spacing_slack_mm) continue;
+    // On the wire map, the trusted rings' wire and the other branches' taken away (as for
+    // the refits between neighbours).
+    std::vector<char> takes_wire(fits.size(), 0);
+    for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = j != i && (trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, place.center_mm, kHold, near_px, takes_wire, false);
+    const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
+    const bool better = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params) && refit.cost < f.cost &&
+                        std::abs(off_mm) <= params.spacing_slack_mm;
+    log::debug("ring fit: stent ", i, " off the middle of its neighbours (", fixed(first_off_mm, 2), " mm, ", fixed(f.cost, 2),
+               " px²) refitted there: ", fixed(refit.cost, 2), " px², ", fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, ",
+               fixed(off_mm, 2), " mm off, centre (", fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ") px",
+               better ? ": taken" : "");
+    if (!better) continue;
+    fits[i] = std::move(refit);
+    ++moved;
+  }
+  return moved;
+}
+
 int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                        std::vector<RingFit>& fits, const std::vector<std::string>& status) {
   const std::vector<char> takes_wire = wire_not_its_own(ctx, fits, status);

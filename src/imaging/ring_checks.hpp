@@ -65,6 +65,20 @@ int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, cons
                            double near_px, const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits,
                            std::vector<std::string>& status);
 
+/// A trusted main ring between two trusted neighbours, fitted more than half the spacing
+/// slack off their middle (the device's spacing; within the slack, or refuse_off_spacing
+/// would have refused it), fitted anew from that middle (held within 0.2 × its height, on
+/// the wire map less the trusted rings' and the other branches' wire), and the refit taken
+/// where it passes ring_status, fits closely, costs less than the first fit and sits within
+/// the slack of the middle: the same objective's better minimum. Not for rings under
+/// another branch's (`needs_close_fit`). Returns how many were refitted.
+/// Why: a ring fitted on part of its struts can sit within the slack, the 3D middle being
+/// off by its neighbours' depth errors (fenestrated s22 ring 4: 0.17 px², 99 % on its own
+/// wire, 5.4 px proximal of its truth, −0.58 mm off the middle; refitted 0.01 px², +0.62 mm,
+/// 0.24 px from its truth).
+int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                     const std::vector<char>& needs_close_fit, std::vector<RingFit>& fits, const std::vector<std::string>& status);
+
 /// A trusted ring fitted loosely (above max_ring_cost_px2: its measures are then its
 /// hull's or a loose model's) fitted anew where it is (held within 0.2 × its height of its
 /// fitted centre) on the faint wire (refit_ring_at with the wire map's low threshold), on the

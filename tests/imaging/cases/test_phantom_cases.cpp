@@ -67,6 +67,11 @@ struct DetectedCase {
     if (std::getenv("EVAR_CASE_DEBUG")) log::set_level(log::Level::Debug);
     obs = imaging::detect_stents(image, ctx, params);
   }
+  /// Stent i's projected truth (barycenter, end diameters) as the detector measures them.
+  test::ProjectedStentTruth truth_px(std::size_t i) const {
+    const auto& ts = truth.stents[i];
+    return test::project_stent_truth(camera, ts.points_mm, ts.barycenter_mm, ts.axis, params.end_band_fraction);
+  }
 };
 
 // Nearest projected truth wire point of each stent, on a 4 px hash grid.
@@ -394,9 +399,7 @@ DetectedCase detected_without(const test::PhantomCaseId& id, std::initializer_li
 // of its projected truth diameters.
 void expect_observed_at_truth(const DetectedCase& dc, std::size_t i) {
   ASSERT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
-  const auto& ts = dc.truth.stents[i];
-  const test::ProjectedStentTruth t =
-      test::project_stent_truth(dc.camera, ts.points_mm, ts.barycenter_mm, ts.axis, dc.params.end_band_fraction);
+  const test::ProjectedStentTruth t = dc.truth_px(i);
   EXPECT_LE((dc.obs[i].barycenter_px - t.barycenter_px).norm(), 1.0) << "stent " << i;
   EXPECT_LE(std::abs(dc.obs[i].proximal_diameter_px / t.proximal_px - 1.0), 0.03) << "stent " << i;
   EXPECT_LE(std::abs(dc.obs[i].distal_diameter_px / t.distal_px - 1.0), 0.03) << "stent " << i;
@@ -562,6 +565,22 @@ TEST(PhantomCaseRefit, ARefusedRingIsRefittedInPlaceOnTheFaintWireWhereNoNeighbo
   EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
 }
 
+// Fenestrated seed 22 (an extra fixture case): ring 4 fits closely (0.17 px², 99 % on its
+// own wire) on part of its struts, 1.4 mm proximal — 5.4 px off its truth — yet −0.58 mm off
+// the middle of rings 3 and 5, within the spacing slack (0.75 mm): it was observed there
+// (session 7: 1.06 px case mean). Refitted from the middle it fits at 0.01 px², +0.62 mm:
+// the better minimum is taken, on its truth.
+TEST(PhantomCaseRefit, ARingFittedOnPartOfItsStrutsOffTheMiddleTakesTheBetterFitFromThere) {
+  const test::PhantomCaseId id{"fenestrated", 22};
+  const DetectedCase before = detected_without(id, {&imaging::DetectionParams::refit_off_middle}), after(id);
+  ASSERT_TRUE(before.obs[4].observed) << before.obs[4].reason;
+  const test::ProjectedStentTruth t = before.truth_px(4);
+  EXPECT_GT((before.obs[4].barycenter_px - t.barycenter_px).norm(), 3.0) << "ring 4 at its truth without the refit already";
+  expect_observed_at_truth(after, 4);
+  const CaseFigures f = evaluate(id);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
@@ -573,9 +592,7 @@ TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedMode
     const DetectedCase hull = detected_without(id, {&imaging::DetectionParams::deform_loose_fits}), deformed(id);
     ASSERT_TRUE(hull.obs[i].observed) << hull.obs[i].reason;
     EXPECT_EQ(hull.obs[i].measured_by, imaging::Measures::hull);
-    const auto& ts = hull.truth.stents[i];
-    const test::ProjectedStentTruth t =
-        test::project_stent_truth(hull.camera, ts.points_mm, ts.barycenter_mm, ts.axis, hull.params.end_band_fraction);
+    const test::ProjectedStentTruth t = hull.truth_px(i);
     const double hull_px = (hull.obs[i].barycenter_px - t.barycenter_px).norm();
     const double hull_rel = std::max(std::abs(hull.obs[i].proximal_diameter_px / t.proximal_px - 1.0),
                                      std::abs(hull.obs[i].distal_diameter_px / t.distal_px - 1.0));
