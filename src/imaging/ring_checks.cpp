@@ -129,7 +129,7 @@ int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& 
       const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
       const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
       const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
-      if (std::abs(shift_mm) <= params.spacing_slack_mm) continue;
+      if (std::abs(shift_mm) <= (fits[i].back_from_its_place ? 2.0 : 1.0) * params.spacing_slack_mm) continue;
       status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
                       b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
                       fixed(params.spacing_slack_mm, 2), " mm)");
@@ -180,6 +180,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
         // seen obliquely into a "line". Noise and clutter are there too, so only a close fit.
         RingFit refit;
         std::string why;
+        bool back_on_first = false;
         // Beyond its last trusted neighbour the chain's straight line may miss where the device
         // bends (bifurcated-20 s5 ring 6: 8.7 px across it): a third attempt, on the faint wire,
         // keeps the first fit's offset across the chain and the place along it.
@@ -199,7 +200,16 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           const double slack = first_fit_close ? 0.5 * params.spacing_slack_mm : params.spacing_slack_mm;
           const bool off_close_side = !close_side.known || !fits_closely(refit, params) ||
                                       std::abs((refit.center_mm - close_side.center_mm).dot(close_side.dir)) > slack;
-          if (why.empty() && std::abs(off_mm) > slack && off_close_side)
+          // Started at its place, the refit came back onto the first fit (within 0.5 px: a
+          // ring slid onto part of its struts is 3–6 px off, and its refit from the place
+          // stays there): one minimum on its wire, not two places; the place is off — its
+          // neighbours' 3D centres are at the centerline's depth, which a graft in a sac is
+          // not (oblique s11, s17, s19 ring 3: 0.77–0.93 mm off, refits 0.0–0.2 px from
+          // their first fits, on their truth). Twice the slack then (slid rings measured
+          // 1.1–1.4 mm off, and their refits left them).
+          back_on_first = fits_closely(f, params, params.max_faint_refit_cost_px2) && refit.fitted &&
+                          (refit.center_px - f.center_px).norm() <= 0.5 && std::abs(off_mm) <= 2.0 * params.spacing_slack_mm;
+          if (why.empty() && std::abs(off_mm) > slack && off_close_side && !back_on_first)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
           // Under the legs a close fit; on the faint wire alone nearly one
@@ -216,6 +226,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty()) break;
         }
         if (!why.empty()) continue;
+        refit.back_from_its_place = back_on_first;
         fits[i] = std::move(refit);
         status[i].clear();
         trusted[i] = 1;

@@ -62,6 +62,9 @@ struct RingFit {
   double off_line_px = 0.0;     ///< distance of center_px from its centerline line's projection
   double reach_from_line_px = 0.0;  ///< how far the fit alone moves a ring started on the line (0.45 × its height)
   int path = -1;                ///< the centerline line (DetectionContext::paths) it was fitted beside
+  /// A refit started where its neighbours and the device's spacing put it came back onto
+  /// this fit (ring_checks.cpp): the spacing check then allows it twice the slack.
+  bool back_from_its_place = false;
 };
 
 /// Fits every stent that has a wire model and a start. `near_px` is the distance within

@@ -581,6 +581,22 @@ TEST(PhantomCaseRefit, ARingFittedOnPartOfItsStrutsOffTheMiddleTakesTheBetterFit
   EXPECT_LE(f.bary_mean_px, 1.0);
 }
 
+// Oblique seed 11 (an extra fixture case): ring 3, the first in the sac after the flare,
+// fits on its truth (0.02 px², 98 %), but −0.9 mm off the middle of rings 2 and 4 — their 3D
+// centres are at the centerline's depth, and the graft runs 3–5 mm off it in depth there —
+// so the spacing check refused it, and its refit from that middle came back onto it (0.1 px
+// away) at −0.77 mm: refused too (session 7). A refit from the place that comes back onto
+// its first fit shows one minimum there, not two places on its wire: it is allowed twice the
+// slack, and observed at its truth; every main ring is observed.
+TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwiceTheSlack) {
+  const test::PhantomCaseId id{"oblique", 11};
+  const DetectedCase dc(id);
+  expect_observed_at_truth(dc, 3);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
