@@ -222,8 +222,14 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // not trusted, and their proximal apices cross the main ring within the usual reach
   // (measured: 5.1 % of a distal main ring's pixels on the legs' wire). Close = within
   // 0.5 px + half a wire + twice the fit's rms distance of its model's wire.
+  // So does a trusted main ring that fits closely (its model gives its measures, and its
+  // wire is where its model passes): where neighbours overlap in projection — a sac seen
+  // foreshortened — the nearest model is not always the wire's own ring (oblique s27 ring 4:
+  // 128 of its 1040 px ring 3's; 12.3 -> 3.4 % of its pixels another's, and the worst on the
+  // 142 phantom cases 3.5 -> 3.4 %; no observation or measure changed).
   for (std::size_t i = 0; i < fits.size(); ++i) {
-    if (!fits[i].fitted || ctx.stents[i].branch != 0 || !under_other_branch[i]) continue;
+    const bool close_and_trusted = status[i].empty() && fits_closely(fits[i], params);
+    if (!fits[i].fitted || ctx.stents[i].branch != 0 || !(under_other_branch[i] || close_and_trusted)) continue;
     const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
     std::erase_if(owned[i], [&](int g) {
       return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
@@ -446,10 +452,29 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
                         lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
     }
+    std::vector<double> pose_offset_px;
     const std::vector<AssignedMarker> found =
-        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm);
+        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm, &pose_offset_px);
+    // A stent whose markers lie farther off its pose, on average, than the assignment's reach
+    // is not where its ring model says (oblique s27 ring 0: a loose fit 15.6 px off its
+    // truth, its 4 markers 9.0 px off their predictions, reach 6.8 px; every other stent of
+    // the 142 phantom cases: ≤ 2.8 px, ≤ 0.45 × the reach).
+    std::vector<char> refused_by_markers(obs.size(), 0);
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      const double reach_px = params.marker_match_mm * models[k].px_per_mm;
+      if (!(pose_offset_px[k] > reach_px)) continue;
+      const std::size_t i = static_cast<std::size_t>(models[k].stent);
+      const std::string why = cat("its markers lie ", fixed(pose_offset_px[k], 1), " px off where its ring model puts them (expected within ",
+                                  fixed(reach_px, 1), " px): its ring model is not where the stent is");
+      obs[i] = StentObservation{};
+      obs[i].stent_index = static_cast<int>(i);
+      obs[i].markers_expected = ctx.stents[i].markers;
+      obs[i].reason = why;
+      refused_by_markers[i] = 1;
+    }
     std::vector<char> used(markers.size(), 0);
     for (const AssignedMarker& a : found) {
+      if (refused_by_markers[static_cast<std::size_t>(a.stent)]) continue;
       StentObservation& o = obs[static_cast<std::size_t>(a.stent)];
       o.markers_px.push_back(a.position_px);
       o.marker_indices.push_back(a.marker);
@@ -458,6 +483,26 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     unassigned = static_cast<int>(std::count(used.begin(), used.end(), 0));
   } else {
     assign_markers_by_hull(markers, 2.0 * ctx.marker_diameter_mm * ppm, obs, unassigned);
+  }
+  // A main ring whose model fits only loosely is trusted beside an observed neighbour, not
+  // alone: nothing then checks its place along the chain (oblique s27 ring 1: 0.64 px², 22.8
+  // px off its truth, between ring 0 refused by its markers and ring 2 refused for its fit;
+  // low-dose s9 ring 0: 0.68 px², 2.4 px off, 5.7 % on a diameter).
+  if (!ctx.branches.empty() && ctx.branches[0].stents.size() > 1) {
+    const std::vector<int>& chain = ctx.branches[0].stents;
+    std::vector<char> observed(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) observed[i] = obs[i].observed;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      const std::size_t i = static_cast<std::size_t>(chain[k]);
+      if (!observed[i] || regions[i].model_fits || regions[i].model_curve_px.size() < 3) continue;
+      const bool before = k > 0 && observed[static_cast<std::size_t>(chain[k - 1])];
+      const bool after = k + 1 < chain.size() && observed[static_cast<std::size_t>(chain[k + 1])];
+      if (before || after) continue;
+      obs[i] = StentObservation{};
+      obs[i].stent_index = static_cast<int>(i);
+      obs[i].markers_expected = ctx.stents[i].markers;
+      obs[i].reason = "its ring model fits only loosely and neither neighbour on its branch is observed: nothing checks its place";
+    }
   }
   const auto t3 = std::chrono::steady_clock::now();
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };

@@ -239,8 +239,8 @@ std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vecto
 }  // namespace
 
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
-                                           double match_mm,
-                                           double marker_diameter_px) {
+                                           double match_mm, double marker_diameter_px, std::vector<double>* pose_offset_px) {
+  if (pose_offset_px) pose_offset_px->assign(models.size(), std::numeric_limits<double>::quiet_NaN());
   struct Pair {
     double d;
     int blob, model, marker;
@@ -295,6 +295,11 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
       double d = 0.0;
       const int b = nearest(p, &d);
       if (b >= 0 && d <= loose) { from.push_back(p); to.push_back(blobs[static_cast<std::size_t>(b)]); }
+    }
+    if (pose_offset_px && !from.empty()) {
+      Vec2 mean = Vec2::Zero();
+      for (std::size_t q = 0; q < from.size(); ++q) mean += to[q] - from[q];
+      (*pose_offset_px)[k] = mean.norm() / static_cast<double>(from.size());
     }
     if (from.size() >= 3) pred = fit_similarity(from, to, pred, reach);
     for (std::size_t j = 0; j < pred.size(); ++j)

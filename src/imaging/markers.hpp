@@ -63,8 +63,11 @@ struct AssignedMarker {
 /// nearest first, each blob and each marker at most once. Then a marker left without a blob
 /// shares its neighbour's when the two are predicted closer than `marker_diameter_px` (they
 /// overlap into one blob): both go to the blob's centroid ± half their predicted separation.
+/// `pose_offset_px` (optional, per model): the mean offset from its predicted markers (best
+/// twist and senses, before the similarity) to their nearest blobs within 2r, px; NaN where
+/// no blob is within 2r. How far the stent's pose is off where its markers are.
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
-                                           double match_mm,
-                                           double marker_diameter_px);
+                                           double match_mm, double marker_diameter_px,
+                                           std::vector<double>* pose_offset_px = nullptr);
 
 }  // namespace evar::imaging

@@ -597,6 +597,27 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
   EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
 }
 
+// Oblique seed 27 (an extra fixture case; a silent wrong answer found on an unseen seed):
+// the main body's two proximal rings, tilted strongly, fit loosely (0.93 and 0.64 px²) on
+// the wrong part of their wire, 15.6 and 22.8 px off their truth, and were observed there;
+// ring 2 is refused for its fit, so no spacing check saw them. Ring 0's 4 markers lie 9.0 px
+// off its model's prediction (reach 6.8 px; ≤ 2.8 px on every other marker-bearing stent of
+// 142 cases): refused; ring 1, loose with no observed neighbour, is refused too. And ring 4,
+// overlapping ring 3 in the foreshortened sac, held 12 % of ring 3's wire: a close fit now
+// keeps only the wire its model passes close to.
+TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNotObserved) {
+  const test::PhantomCaseId id{"oblique", 27};
+  const DetectedCase dc(id);
+  EXPECT_FALSE(dc.obs[0].observed);
+  EXPECT_NE(dc.obs[0].reason.find("its markers lie"), std::string::npos) << dc.obs[0].reason;
+  EXPECT_FALSE(dc.obs[1].observed);
+  EXPECT_NE(dc.obs[1].reason.find("neither neighbour"), std::string::npos) << dc.obs[1].reason;
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+}
+
 // A loose fit whose rigid model does not span its ring's wire was measured by its pixels'
 // hull: tube seed 4's distal ring, pressed irregular into the narrowing (2.43 px off), and
 // low-dose seed 2's ring 1, struts missing (9.3 % off on a diameter). Deformed apex by apex
