@@ -226,7 +226,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // wire is where its model passes): where neighbours overlap in projection — a sac seen
   // foreshortened — the nearest model is not always the wire's own ring (oblique s27 ring 4:
   // 128 of its 1040 px ring 3's; 12.3 -> 3.4 % of its pixels another's, and the worst on the
-  // 142 phantom cases 3.5 -> 3.4 %; no observation or measure changed).
+  // 135 phantom cases 3.5 -> 3.4 %; no observation or measure changed).
   for (std::size_t i = 0; i < fits.size(); ++i) {
     const bool close_and_trusted = status[i].empty() && fits_closely(fits[i], params);
     if (!fits[i].fitted || ctx.stents[i].branch != 0 || !(under_other_branch[i] || close_and_trusted)) continue;
@@ -458,7 +458,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     // A stent whose markers lie farther off its pose, on average, than the assignment's reach
     // is not where its ring model says (oblique s27 ring 0: a loose fit 15.6 px off its
     // truth, its 4 markers 9.0 px off their predictions, reach 6.8 px; every other stent of
-    // the 142 phantom cases: ≤ 2.8 px, ≤ 0.45 × the reach).
+    // the 135 phantom cases: ≤ 2.8 px, ≤ 0.45 × the reach).
     std::vector<char> refused_by_markers(obs.size(), 0);
     for (std::size_t k = 0; k < models.size(); ++k) {
       const double reach_px = params.marker_match_mm * models[k].px_per_mm;

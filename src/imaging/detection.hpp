@@ -132,8 +132,8 @@ struct DetectionParams {
   /// Before those refits, a main ring refused for too little of its model on its own wire
   /// is refitted where it is on the faint wire, and taken where that fit is close and in
   /// place (ring_checks.hpp refit_refused_in_place): at low dose no ring of a branch may be
-  /// trusted to start the refits from. On 123 phantom cases: 44 taken, all within 0.85 px
-  /// of their truth; low-dose s20 0 -> 3 of its 7 main rings, s18 3 -> 6.
+  /// trusted to start the refits from. On the 120 phantom cases of seeds 1–24: 44 taken,
+  /// all within 0.85 px of their truth; low-dose s20 0 -> 3 of its 7 main rings, s18 3 -> 6.
   bool refit_refused_in_place = true;
   /// ... and, where that refit is refused, once more on every pixel above the hysteresis'
   /// low threshold (connected to a strong one or not, straight or not), trusted only where
@@ -161,8 +161,8 @@ struct DetectionParams {
   bool tighten_loose_fits = true;
   /// A trusted ring more than half the spacing slack off the middle of its two trusted
   /// neighbours is refitted from that middle, and takes the refit where it is a close fit
-  /// costing less, within the slack (ring_checks.hpp refit_off_middle). On 123 phantom
-  /// cases: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px off its truth,
+  /// costing less, within the slack (ring_checks.hpp refit_off_middle). On the 120 phantom
+  /// cases of seeds 1–24: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px off its truth,
   /// the other 4 within 0.04 px of their earlier error.
   bool refit_off_middle = true;
   /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of

@@ -602,7 +602,7 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
 // the wrong part of their wire, 15.6 and 22.8 px off their truth, and were observed there;
 // ring 2 is refused for its fit, so no spacing check saw them. Ring 0's 4 markers lie 9.0 px
 // off its model's prediction (reach 6.8 px; ≤ 2.8 px on every other marker-bearing stent of
-// 142 cases): refused; ring 1, loose with no observed neighbour, is refused too. And ring 4,
+// 135 cases): refused; ring 1, loose with no observed neighbour, is refused too. And ring 4,
 // overlapping ring 3 in the foreshortened sac, held 12 % of ring 3's wire: a close fit now
 // keeps only the wire its model passes close to.
 TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNotObserved) {
