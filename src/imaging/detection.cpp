@@ -177,27 +177,26 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // where its trusted neighbours put it; a ring rescued so may show its neighbour off its
   // place (bifurcated-20 s9: ring 4 fitted 0.13 px², 3.2 px off, beside ring 3 refused until
   // refitted), which is then refitted too. Three rounds at most.
-  refuse_off_spacing(ctx, fits, params, status);
-  if (params.refit_refused_in_place && refit_refused_in_place(map, ctx, params, near_px, needs_close_fit, fits, status) > 0)
-    refuse_off_spacing(ctx, fits, params, status);
-  for (int round = 0; round < 3 && params.refit_between_neighbours; ++round)
-    if (refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status) == 0 ||
-        refuse_off_spacing(ctx, fits, params, status) == 0)
-      break;
-  // Tightened rings are close neighbours, which may place a refused ring by its close side
-  // (fenestrated s24: ring 3 tightened 0.24 -> 0.02 px² places ring 4, refused next to the
-  // chain's loose last ring 5); a ring rescued so may then arbitrate a loose neighbour's
-  // tightening (tighten_loose_fits: ring 5's refit on its truth, 1.5 mm off its loose fit).
-  for (int pass = 0; pass < 2 && params.tighten_loose_fits; ++pass) {
-    if (tighten_loose_fits(map, ctx, params, near_px, fits, status) == 0) break;
+  // Returns how many rings the rounds rescued.
+  auto refit_rounds = [&] {
     int rescued = 0;
     for (int round = 0; round < 3 && params.refit_between_neighbours; ++round) {
       const int r = refit_between_neighbours(map, ctx, params, near_px, needs_close_fit, fits, status);
       rescued += r;
       if (r == 0 || refuse_off_spacing(ctx, fits, params, status) == 0) break;
     }
-    if (rescued == 0) break;
-  }
+    return rescued;
+  };
+  refuse_off_spacing(ctx, fits, params, status);
+  if (params.refit_refused_in_place && refit_refused_in_place(map, ctx, params, near_px, needs_close_fit, fits, status) > 0)
+    refuse_off_spacing(ctx, fits, params, status);
+  refit_rounds();
+  // Tightened rings are close neighbours, which may place a refused ring by its close side
+  // (fenestrated s24: ring 3 tightened 0.24 -> 0.02 px² places ring 4, refused next to the
+  // chain's loose last ring 5); a ring rescued so may then arbitrate a loose neighbour's
+  // tightening (tighten_loose_fits: ring 5's refit on its truth, 1.5 mm off its loose fit).
+  for (int pass = 0; pass < 2 && params.tighten_loose_fits; ++pass)
+    if (tighten_loose_fits(map, ctx, params, near_px, fits, status) == 0 || refit_rounds() == 0) break;
   if (params.refit_off_middle && !ctx.branches.empty()) refit_off_middle(map, ctx, params, near_px, needs_close_fit, fits, status);
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
@@ -338,6 +337,15 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   };
 
   std::vector<StentObservation> obs(ctx.stents.size());
+  // Stent i reported not observed, for `why`: nothing measured is kept.
+  auto not_observed = [&](std::size_t i, const std::string& why) {
+    StentObservation& o = obs[i];
+    const int markers_expected = o.markers_expected;
+    o = StentObservation{};
+    o.stent_index = static_cast<int>(i);
+    o.markers_expected = markers_expected;
+    o.reason = why;
+  };
   for (std::size_t i = 0; i < obs.size(); ++i) {
     StentObservation& o = obs[i];
     const StentRegion& r = regions[i];
@@ -432,11 +440,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       inconsistent = check_against_device(all, ctx.stents[i], r.px_per_mm, r.sin_tilt,
                                           ctx.wire_diameter_mm * r.px_per_mm, r.lumen_radius_mm);
     }
-    if (!inconsistent.empty()) {
-      o = StentObservation{};
-      o.stent_index = static_cast<int>(i);
-      o.reason = inconsistent;
-    }
+    if (!inconsistent.empty()) not_observed(i, inconsistent);
   }
 
   int unassigned = 0;
@@ -459,22 +463,16 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     // is not where its ring model says (oblique s27 ring 0: a loose fit 15.6 px off its
     // truth, its 4 markers 9.0 px off their predictions, reach 6.8 px; every other stent of
     // the 135 phantom cases: ≤ 2.8 px, ≤ 0.45 × the reach).
-    std::vector<char> refused_by_markers(obs.size(), 0);
     for (std::size_t k = 0; k < models.size(); ++k) {
       const double reach_px = params.marker_match_mm * models[k].px_per_mm;
-      if (!(pose_offset_px[k] > reach_px)) continue;
-      const std::size_t i = static_cast<std::size_t>(models[k].stent);
-      const std::string why = cat("its markers lie ", fixed(pose_offset_px[k], 1), " px off where its ring model puts them (expected within ",
-                                  fixed(reach_px, 1), " px): its ring model is not where the stent is");
-      obs[i] = StentObservation{};
-      obs[i].stent_index = static_cast<int>(i);
-      obs[i].markers_expected = ctx.stents[i].markers;
-      obs[i].reason = why;
-      refused_by_markers[i] = 1;
+      if (pose_offset_px[k] > reach_px)
+        not_observed(static_cast<std::size_t>(models[k].stent),
+                     cat("its markers lie ", fixed(pose_offset_px[k], 1), " px off where its ring model puts them (expected within ",
+                         fixed(reach_px, 1), " px): its ring model is not where the stent is"));
     }
     std::vector<char> used(markers.size(), 0);
     for (const AssignedMarker& a : found) {
-      if (refused_by_markers[static_cast<std::size_t>(a.stent)]) continue;
+      if (!obs[static_cast<std::size_t>(a.stent)].observed) continue;  // refused by its markers
       StentObservation& o = obs[static_cast<std::size_t>(a.stent)];
       o.markers_px.push_back(a.position_px);
       o.marker_indices.push_back(a.marker);
@@ -497,11 +495,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       if (!observed[i] || regions[i].model_fits || regions[i].model_curve_px.size() < 3) continue;
       const bool before = k > 0 && observed[static_cast<std::size_t>(chain[k - 1])];
       const bool after = k + 1 < chain.size() && observed[static_cast<std::size_t>(chain[k + 1])];
-      if (before || after) continue;
-      obs[i] = StentObservation{};
-      obs[i].stent_index = static_cast<int>(i);
-      obs[i].markers_expected = ctx.stents[i].markers;
-      obs[i].reason = "its ring model fits only loosely and neither neighbour on its branch is observed: nothing checks its place";
+      if (!before && !after)
+        not_observed(i, "its ring model fits only loosely and neither neighbour on its branch is observed: nothing checks its place");
     }
   }
   const auto t3 = std::chrono::steady_clock::now();

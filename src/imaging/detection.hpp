@@ -162,8 +162,8 @@ struct DetectionParams {
   /// A trusted ring more than half the spacing slack off the middle of its two trusted
   /// neighbours is refitted from that middle, and takes the refit where it is a close fit
   /// costing less, within the slack (ring_checks.hpp refit_off_middle). On the 120 phantom
-  /// cases of seeds 1–24: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px off its truth,
-  /// the other 4 within 0.04 px of their earlier error.
+  /// cases of seeds 1–24: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px
+  /// off its truth, the other 4 within 0.04 px of their earlier error.
   bool refit_off_middle = true;
   /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of
   /// their pixels measured until session 7: a ring pressed irregular, tilted apex by apex —

@@ -270,7 +270,11 @@ int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const Dete
   const std::vector<RingFit> before = fits;  // every ring judged against its neighbours as they stood
   std::vector<char> trusted(fits.size(), 0);
   for (std::size_t i = 0; i < fits.size(); ++i) trusted[i] = fits[i].fitted && status[i].empty();
+  // On the wire map, the trusted rings' wire and the other branches' taken away (as for the
+  // refits between neighbours) — but its own.
   const BranchContext& b = ctx.branches[0];
+  std::vector<char> takes_wire(fits.size(), 0);
+  for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = trusted[j] || ctx.stents[j].branch != 0;
   for (std::size_t k = 1; k + 1 < b.stents.size(); ++k) {
     const std::size_t i = static_cast<std::size_t>(b.stents[k]);
     if (!trusted[i] || needs_close_fit[i] || before[i].path < 0) continue;
@@ -279,11 +283,9 @@ int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const Dete
     const RingFit& f = before[i];
     const double first_off_mm = (f.center_mm - place.center_mm).dot(place.dir);
     if (std::abs(first_off_mm) <= 0.5 * params.spacing_slack_mm) continue;
-    // On the wire map, the trusted rings' wire and the other branches' taken away (as for
-    // the refits between neighbours).
-    std::vector<char> takes_wire(fits.size(), 0);
-    for (std::size_t j = 0; j < fits.size(); ++j) takes_wire[j] = j != i && (trusted[j] || ctx.stents[j].branch != ctx.stents[i].branch);
+    takes_wire[i] = 0;
     RingFit refit = refit_ring_at(map, ctx, before, i, f.path, place.center_mm, kHold, near_px, takes_wire, false);
+    takes_wire[i] = 1;
     const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
     const bool better = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params) && refit.cost < f.cost &&
                         std::abs(off_mm) <= params.spacing_slack_mm;

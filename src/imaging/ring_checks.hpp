@@ -29,8 +29,8 @@ std::string ring_status(const RingFit& f, const DetectionParams& params);
 /// The graft holds its rings at the device's spacing (deployed truth: 12.33–12.61 mm for
 /// 12.5 mm sewn): a ring fitted along its axis off the middle between its two trusted
 /// neighbours' fits by more than spacing_slack_mm (twice that for a ring refitted from its
-/// place that came back onto its first fit: RingFit::back_from_its_place) sits on part of its struts or on a
-/// neighbour's (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px
+/// place that came back onto its first fit: RingFit::back_from_its_place) sits on part of
+/// its struts or on a neighbour's (measured at seeds 6: 0.13–0.16 px², 97–100 % on its own wire, 4.6–5.6 px
 /// off). Each ring is judged against its neighbours as they stood before (no cascade within
 /// one call). Sets the status of those rings; returns how many.
 int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& fits, const DetectionParams& params,

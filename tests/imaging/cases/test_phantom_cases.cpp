@@ -405,6 +405,16 @@ void expect_observed_at_truth(const DetectedCase& dc, std::size_t i) {
   EXPECT_LE(std::abs(dc.obs[i].distal_diameter_px / t.distal_px - 1.0), 0.03) << "stent " << i;
 }
 
+// Every stent of case `id` (detected as `dc`) observed, none nearer another's place, and
+// the issue's barycenter and diameter figures met over the case.
+void expect_every_stent_observed_to_the_issue(const test::PhantomCaseId& id, const DetectedCase& dc) {
+  for (std::size_t i = 0; i < dc.obs.size(); ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_LE(f.bary_mean_px, 1.0);
+  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
+}
+
 // Stent i of case `id` refused with the rescue `flag` off, observed at its truth with it on.
 struct Rescue {
   DetectedCase before, after;
@@ -509,12 +519,8 @@ TEST(PhantomCasePlace, TheMarkersFindTheRightPlaceBeyondTheAmbiguousOnes) {
 TEST(PhantomCaseRefit, ACloseRefitOffAPlaceALooseNeighbourGaveItIsPlacedByItsCloseSide) {
   const test::PhantomCaseId id{"fenestrated", 18};
   const DetectedCase dc(id);
-  for (std::size_t i = 0; i < dc.obs.size(); ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  expect_every_stent_observed_to_the_issue(id, dc);
   expect_observed_at_truth(dc, 4);
-  const CaseFigures f = evaluate(id);
-  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
-  EXPECT_LE(f.bary_mean_px, 1.0);
-  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
 }
 
 // Fenestrated seed 24 (an extra fixture case): the chain's last ring 5 fits loosely (0.91
@@ -528,14 +534,10 @@ TEST(PhantomCaseRefit, ACloseRefitOffAPlaceALooseNeighbourGaveItIsPlacedByItsClo
 TEST(PhantomCaseRefit, ALooseRingsCloseRefitFarFromItIsTakenWhereItsNeighboursSpacingPutsIt) {
   const test::PhantomCaseId id{"fenestrated", 24};
   const DetectedCase dc(id);
-  for (std::size_t i = 0; i < dc.obs.size(); ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
+  expect_every_stent_observed_to_the_issue(id, dc);
   expect_observed_at_truth(dc, 4);
   expect_observed_at_truth(dc, 5);
   EXPECT_EQ(dc.obs[5].measured_by, imaging::Measures::model) << "ring 5 not measured by its close refit's model";
-  const CaseFigures f = evaluate(id);
-  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
-  EXPECT_LE(f.bary_mean_px, 1.0);
-  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
 }
 
 // Fenestrated seed 21 (an extra fixture case): one of the four markers around ring 1's
