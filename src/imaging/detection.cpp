@@ -187,6 +187,9 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     }
     return rescued;
   };
+  // Where a ring's markers say it is not, it is refitted there first: its neighbours are
+  // then placed from it (oblique s27: a tilted neck's rings slid a ring apart).
+  if (params.refit_by_markers) refit_by_markers(map, ctx, params, near_px, marker_blobs, fits, status);
   refuse_off_spacing(ctx, fits, params, status);
   if (params.refit_refused_in_place && refit_refused_in_place(map, ctx, params, near_px, needs_close_fit, fits, status) > 0)
     refuse_off_spacing(ctx, fits, params, status);

@@ -165,6 +165,12 @@ struct DetectionParams {
   /// cases of seeds 1–24: 54 such rings, 5 refitted: fenestrated s22 ring 4 5.4 -> 0.24 px
   /// off its truth, the other 4 within 0.04 px of their earlier error.
   bool refit_off_middle = true;
+  /// A main ring whose fitted pose puts all its expected markers' centroid more than half the
+  /// assignment's reach off the centroid of the blobs around them is refitted where they put
+  /// it, and its loose neighbours placed anew from it (ring_checks.hpp refit_by_markers). On
+  /// the 145 phantom cases of seeds 1–29 it is taken once, oblique s27 ring 0 (15.6 -> 0.2 px
+  /// off its truth; ring 1 then 22.8 -> 0.2 px), and tried nowhere else.
+  bool refit_by_markers = true;
   /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of
   /// their pixels measured until session 7: a ring pressed irregular, tilted apex by apex —
   /// tube distal rings pressed into the narrowing, low-dose rings with struts missing) is

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Dense>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -339,6 +343,120 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
     ++tightened;
   }
   return tightened;
+}
+
+namespace {
+
+// Stent i's expected markers where its fitted 3D pose puts them, projected (pixels). The
+// ring model's scaling of its unloaded wire (ring_fit.cpp) applied to the markers' local
+// positions, without its taper and oval.
+std::vector<Vec2> markers_of_fit(const DetectionContext& ctx, std::size_t i, const RingFit& f, double twist_rad) {
+  const ExpectedStent& st = ctx.stents[i];
+  const double r_scale = f.radius_mm / (0.5 * st.diameter_mm), h_scale = f.height_mm / st.height_mm;
+  const double c = std::cos(twist_rad), s = std::sin(twist_rad);
+  std::vector<Vec2> out;
+  out.reserve(st.marker_positions_mm.size());
+  for (const Vec3& m : st.marker_positions_mm) {
+    const double x = r_scale * (c * m.x() - s * m.y()), y = r_scale * (s * m.x() + c * m.y());
+    out.push_back(project_px(ctx.projection, f.center_mm + x * f.e1 + y * f.e2 + h_scale * m.z() * f.axis));
+  }
+  return out;
+}
+
+// The offset (pixels) from the centroid of stent i's markers where its fit puts them to
+// the centroid of the blobs around them: the blobs within `reach_px` of the predicted
+// markers' circle (their farthest from their centroid), counted in `found`. Needs no twist:
+// the fit's twist is known only modulo the wire's period 2π/peaks and its tilt can be off
+// (a ring slid onto its neighbour's wire), while markers set around the graft have their
+// centroid on its axis either way.
+Vec2 marker_offset_of_fit(const DetectionContext& ctx, std::size_t i, const RingFit& f, const std::vector<Vec2>& blobs,
+                          double reach_px, int& found) {
+  const std::vector<Vec2> predicted = markers_of_fit(ctx, i, f, f.twist_rad);
+  Vec2 centre = Vec2::Zero();
+  for (const Vec2& p : predicted) centre += p;
+  centre /= static_cast<double>(predicted.size());
+  double spread = 0.0;
+  for (const Vec2& p : predicted) spread = std::max(spread, (p - centre).norm());
+  Vec2 sum = Vec2::Zero();
+  found = 0;
+  for (const Vec2& b : blobs)
+    if ((b - centre).norm() <= spread + reach_px) {
+      sum += b;
+      ++found;
+    }
+  return found > 0 ? Vec2(sum / found - centre) : Vec2::Zero();
+}
+
+// At least 3 markers whose centroid lies on the stent's axis (within a tenth of its
+// radius): then the markers' centroid in the image does not depend on the twist. Not so
+// with a fenestration's markers around its hole on one side (fenestrated s3 and s6 ring 0:
+// 5 markers, their blobs' centroid 25.8 and 8.0 px off the fit's prediction, the refits
+// there not close).
+bool markers_around_axis(const ExpectedStent& st) {
+  if (st.marker_positions_mm.size() < 3) return false;
+  Vec2 c = Vec2::Zero();
+  for (const Vec3& m : st.marker_positions_mm) c += m.head<2>();
+  return (c / static_cast<double>(st.marker_positions_mm.size())).norm() <= 0.05 * st.diameter_mm;
+}
+
+// The 3D shift across the ray through X that moves its projection by `shift_px`: the
+// minimum-norm solution of the projection's Jacobian (its null space is the ray).
+Vec3 shift_across_ray_mm(const Mat34& P, const Vec3& X, const Vec2& shift_px) {
+  Eigen::Matrix<double, 2, 3> J;
+  const Vec2 x0 = project_px(P, X);
+  for (int k = 0; k < 3; ++k) {
+    Vec3 d = Vec3::Zero();
+    d[k] = 1e-3;
+    J.col(k) = (project_px(P, X + d) - x0) / 1e-3;
+  }
+  return J.transpose() * (J * J.transpose()).ldlt().solve(shift_px);
+}
+
+}  // namespace
+
+int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                     const std::vector<Vec2>& blobs, std::vector<RingFit>& fits, std::vector<std::string>& status) {
+  if (blobs.empty() || ctx.branches.empty()) return 0;
+  const std::vector<char> takes_wire = wire_not_its_own(ctx, fits, status);
+  const std::vector<RingFit> before = fits;
+  int taken = 0;
+  for (int index : ctx.branches[0].stents) {
+    const std::size_t i = static_cast<std::size_t>(index);
+    const RingFit& f = before[i];
+    if (!f.fitted || !f.reason.empty() || f.path < 0 || !markers_around_axis(ctx.stents[i])) continue;
+    const double reach_px = params.marker_match_mm * f.px_per_mm;
+    int matched = 0;
+    const Vec2 off = marker_offset_of_fit(ctx, i, f, blobs, 2.0 * reach_px, matched);
+    const int expected = static_cast<int>(ctx.stents[i].marker_positions_mm.size());
+    if (matched != expected || off.norm() <= 0.5 * reach_px) continue;
+    const Vec3 start = f.center_mm + shift_across_ray_mm(ctx.projection, f.center_mm, off);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, start, kHold, near_px, takes_wire, false);
+    int refit_matched = 0;
+    const Vec2 refit_off =
+        refit.fitted ? marker_offset_of_fit(ctx, i, refit, blobs, 2.0 * reach_px, refit_matched) : Vec2::Zero();
+    const bool ok = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params) &&
+                    refit_matched == expected && refit_off.norm() <= 0.5 * reach_px;
+    log::debug("ring fit: stent ", i, ": its ", matched, " markers lie ", fixed(off.norm(), 1), " px off its fit (reach ",
+               fixed(reach_px, 1), " px); refitted where they put it: ", fixed(refit.cost, 2), " px², ",
+               fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, markers ", fixed(refit_off.norm(), 1),
+               " px off, centre (", fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ")", ok ? ": taken" : "");
+    if (!ok) continue;
+    fits[i] = std::move(refit);
+    status[i].clear();
+    ++taken;
+    // A loose neighbour placed beside the old fit is placed anew from this one by the refits
+    // between neighbours (oblique s27 ring 1: 0.64 px², 22.8 px off, beside ring 0's fit).
+    const std::vector<int>& chain = ctx.branches[0].stents;
+    const auto k = static_cast<std::size_t>(std::find(chain.begin(), chain.end(), index) - chain.begin());
+    for (const std::size_t n : {k - 1, k + 1}) {
+      if (n >= chain.size()) continue;  // k − 1 wraps for k = 0
+      const std::size_t j = static_cast<std::size_t>(chain[n]);
+      if (fits[j].fitted && status[j].empty() && !fits_closely(fits[j], params))
+        status[j] = cat("it fits only loosely beside stent ", i, ", whose fit its markers moved ", fixed(off.norm(), 1),
+                        " px: its place is not checked");
+    }
+  }
+  return taken;
 }
 
 }  // namespace evar::imaging

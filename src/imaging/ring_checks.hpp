@@ -94,4 +94,25 @@ int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const Dete
 int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                        std::vector<RingFit>& fits, const std::vector<std::string>& status);
 
+/// Where a main-branch stent's markers say its ring model is not. For a stent with ≥ 3
+/// expected markers (ExpectedStent::marker_positions_mm) set around its axis (their
+/// centroid on it, so that its image does not depend on the twist, which the wire's
+/// symmetry leaves open): when exactly that many `blobs` lie within twice the assignment's
+/// reach r (DetectionParams::marker_match_mm × px/mm) of the circle of the markers its
+/// fitted 3D pose predicts, the offset from the predicted markers' centroid to theirs is the
+/// image shift of the ring's centre. Beyond r/2 the ring is fitted anew from its centre
+/// moved by that shift (across the ray), held within 0.2 × its height (refit_ring_at), on
+/// the wire the trusted rings and the other branches' leave; taken where it passes
+/// ring_status, fits closely and its markers' centroid then lies within r/2 of the blobs'.
+/// Its chain neighbours that fit only loosely are then refused ("its place is not
+/// checked"), so that the refits between neighbours (the caller's) place them anew from
+/// it. Returns how many were taken.
+/// Why: a strongly tilted, foreshortened neck overlaps its rings in projection, and a
+/// chain of fits slid a ring onto its neighbour's wire stays consistent with itself
+/// (oblique s27: rings 0–2 fitted 15.6–22.8 px off their truth, ring 0's 4 markers found
+/// 9.0 px off its pose's; refitted from their truth centres the three rings fit within
+/// 0.3 px at 0.05–0.15 px²).
+int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
+                     const std::vector<Vec2>& blobs, std::vector<RingFit>& fits, std::vector<std::string>& status);
+
 }  // namespace evar::imaging

@@ -606,14 +606,28 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
 // off its model's prediction (reach 6.8 px; ≤ 2.8 px on every other marker-bearing stent of
 // 135 cases): refused; ring 1, loose with no observed neighbour, is refused too. And ring 4,
 // overlapping ring 3 in the foreshortened sac, held 12 % of ring 3's wire: a close fit now
-// keeps only the wire its model passes close to.
+// keeps only the wire its model passes close to. These nets hold without the refit by the
+// markers (next test), which now puts both rings where they are.
 TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNotObserved) {
   const test::PhantomCaseId id{"oblique", 27};
-  const DetectedCase dc(id);
+  const DetectedCase dc = detected_without(id, {&imaging::DetectionParams::refit_by_markers});
   EXPECT_FALSE(dc.obs[0].observed);
   EXPECT_NE(dc.obs[0].reason.find("its markers lie"), std::string::npos) << dc.obs[0].reason;
   EXPECT_FALSE(dc.obs[1].observed);
   EXPECT_NE(dc.obs[1].reason.find("neither neighbour"), std::string::npos) << dc.obs[1].reason;
+}
+
+// The same case with the refit by the markers (DetectionParams::refit_by_markers): ring 0's
+// 4 markers' centroid lies 15.0 px off where its fit puts it; refitted from the centre they
+// give, it fits at 0.05 px², 96 % on its own wire, its markers 1.8 px off — 0.2 px from its
+// truth. Its loose neighbour ring 1 is then placed anew from it by the refits between
+// neighbours: 0.07 px², 0.2 px off. Both within the 1 px and 3 %, and no stent of
+// the case observed nearer another's place or holding another's wire.
+TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsFitIsRefittedWhereTheyPutItAndItsLooseNeighbourFromIt) {
+  const test::PhantomCaseId id{"oblique", 27};
+  const DetectedCase dc(id);
+  expect_observed_at_truth(dc, 0);
+  expect_observed_at_truth(dc, 1);
   const CaseFigures f = evaluate(id);
   EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
   EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
