@@ -320,8 +320,9 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     expected += st.markers;
     positioned = positioned && (st.markers == 0 || !st.marker_positions_mm.empty());
   }
-  const std::vector<Vec2> markers =
-      detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected);
+  std::vector<Vec2> stretched;  // stretched maxima, for the markers the others place
+  const std::vector<Vec2> markers = detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected,
+                                                   positioned && params.stretched_markers ? &stretched : nullptr);
   if (params.ring_fit) {
     // The strongest blobs, as many as the device has markers, anchor the rings' chains.
     const std::vector<Vec2> strongest(markers.begin(), markers.begin() + std::min<std::ptrdiff_t>(expected, static_cast<std::ptrdiff_t>(markers.size())));
@@ -461,7 +462,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     }
     std::vector<double> pose_offset_px;
     const std::vector<AssignedMarker> found =
-        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm, &pose_offset_px);
+        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm, &pose_offset_px, &stretched);
     // A stent whose markers lie farther off its pose, on average, than the assignment's reach
     // is not where its ring model says (oblique s27 ring 0: a loose fit 15.6 px off its
     // truth, its 4 markers 9.0 px off their predictions, reach 6.8 px; every other stent of
@@ -479,7 +480,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       StentObservation& o = obs[static_cast<std::size_t>(a.stent)];
       o.markers_px.push_back(a.position_px);
       o.marker_indices.push_back(a.marker);
-      used[static_cast<std::size_t>(a.blob)] = 1;
+      if (a.blob >= 0) used[static_cast<std::size_t>(a.blob)] = 1;
     }
     unassigned = static_cast<int>(std::count(used.begin(), used.end(), 0));
   } else {

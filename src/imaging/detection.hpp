@@ -101,6 +101,10 @@ struct DetectionParams {
   /// (0.3 mm); 1.5 mm covers their sum and stays below half the closest spacing of two
   /// markers of one device (a 6 mm fenestration's 4 rim markers are 4.2 mm apart).
   double marker_match_mm = 1.5;
+  /// A stent's marker with no round blob, where ≥ 3 of its markers are found, may be a
+  /// stretched maximum within half the reach of its corrected prediction (markers.hpp
+  /// detect_markers, assign_markers): a marker at a strut's end under a vertebra's edge.
+  bool stretched_markers = true;
   /// Ring-model fit (ring_fit.hpp) after the separation, when the context has the device's
   /// wire and the view's projection: each stent's wire is then what its fitted ring explains.
   bool ring_fit = true;

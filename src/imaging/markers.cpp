@@ -38,8 +38,9 @@ double annulus_median(const cv::Mat& dark, double cu, double cv_, double r_in, d
 }  // namespace
 
 std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
-                                 int max_count) {
+                                 int max_count, std::vector<Vec2>* stretched) {
   std::vector<Vec2> out;
+  if (stretched) stretched->clear();
   max_count = std::max(max_count, expected);
   if (expected <= 0 || map.roi_width == 0) return out;
   const cv::Rect roi(map.roi_u0, map.roi_v0, map.roi_width, map.roi_height);
@@ -128,7 +129,7 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
 
   // Accepted peaks, strongest first; a weaker maximum within one marker radius of an
   // accepted one is the same blob.
-  std::vector<const Candidate*> peaks;
+  std::vector<const Candidate*> peaks, stretched_peaks;
   for (const Candidate& c : cand) {
     if (static_cast<int>(peaks.size()) >= max_count || c.response < min_response) break;
     bool dup = false, paired = false;
@@ -138,9 +139,14 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
       paired = paired || (q->round && d <= kPairReach * r0);
     }
     if (!dup && (c.round || paired)) peaks.push_back(&c);
+    else if (!dup && stretched) stretched_peaks.push_back(&c);
   }
+  // A stretched maximum nearer an accepted peak than a marker radius is that peak's blob.
+  std::erase_if(stretched_peaks, [&](const Candidate* c) {
+    return std::any_of(peaks.begin(), peaks.end(), [&](const Candidate* q) { return std::hypot(q->u - c->u, q->v - c->v) < std::max(1.5, r0); });
+  });
   std::vector<std::pair<int, int>> window;  // the centroid's pixels, reused
-  for (const Candidate* c : peaks) {
+  auto centre_of = [&](const Candidate* c) -> Vec2 {
     // Sub-pixel centre: darkness-weighted centroid above half the blob's height over the
     // annulus background (its upper half, the disk's own symmetric core), twice (the
     // second pass re-centres the window on the first estimate). Above the background alone,
@@ -186,8 +192,11 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
       cu = su / sw;
       cvv = sv / sw;
     }
-    out.emplace_back(cu + roi.x, cvv + roi.y);
-  }
+    return {cu + roi.x, cvv + roi.y};
+  };
+  for (const Candidate* c : peaks) out.push_back(centre_of(c));
+  if (stretched)
+    for (const Candidate* c : stretched_peaks) stretched->push_back(centre_of(c));
   return out;
 }
 
@@ -239,7 +248,8 @@ std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vecto
 }  // namespace
 
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
-                                           double match_mm, double marker_diameter_px, std::vector<double>* pose_offset_px) {
+                                           double match_mm, double marker_diameter_px, std::vector<double>* pose_offset_px,
+                                           const std::vector<Vec2>* stretched) {
   if (pose_offset_px) pose_offset_px->assign(models.size(), std::numeric_limits<double>::quiet_NaN());
   struct Pair {
     double d;
@@ -342,6 +352,30 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
     it->position_px = blobs[static_cast<std::size_t>(p.blob)] - half;
     out.push_back({models[k].stent, static_cast<int>(j), blobs[static_cast<std::size_t>(p.blob)] + half, p.blob});
     taken[k][j] = 1;
+  }
+  // A marker whose stent's other markers fix its place, with no round blob there: a
+  // stretched maximum near its prediction (bifurcated-20 s28 ring 0's fourth marker, at a
+  // strut's end under a vertebra's end plate: eigenvalue ratio 0.43–0.50).
+  if (stretched && !stretched->empty()) {
+    std::vector<char> used(stretched->size(), 0);
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      if (predicted[k].empty() || std::count(taken[k].begin(), taken[k].end(), 1) < 3) continue;
+      const double reach = match_mm * models[k].px_per_mm;
+      for (std::size_t j = 0; j < predicted[k].size(); ++j) {
+        if (taken[k][j]) continue;
+        int best = -1;
+        double best_d = 0.5 * reach;
+        for (std::size_t b = 0; b < stretched->size(); ++b)
+          if (const double d = ((*stretched)[b] - predicted[k][j]).norm(); !used[b] && d <= best_d) {
+            best_d = d;
+            best = static_cast<int>(b);
+          }
+        if (best < 0) continue;
+        used[static_cast<std::size_t>(best)] = 1;
+        taken[k][j] = 1;
+        out.push_back({models[k].stent, static_cast<int>(j), (*stretched)[static_cast<std::size_t>(best)], -1});
+      }
+    }
   }
   return out;
 }

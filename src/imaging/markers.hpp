@@ -19,8 +19,13 @@ namespace evar::imaging {
 /// `max_count` (≥ expected, default expected) lets more blobs through when their assignment
 /// to expected positions will reject the spurious ones; the response floor is still set by
 /// the `expected` strongest.
+/// `stretched` (optional) receives the maxima as strong that are round at no scale (fine-scale
+/// eigenvalue ratio in [0.25, 0.5)) and no pair's weaker half, with their centres found the
+/// same way: a marker at a strut's end or on a vertebra's edge, the wire or the edge
+/// stretching its Hessian, among wire apices and crossings; assign_markers may take one
+/// only where a stent's other markers fix its place.
 std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
-                                 int max_count = -1);
+                                 int max_count = -1, std::vector<Vec2>* stretched = nullptr);
 
 /// What is known of an observed stent to predict where its markers appear (pixels).
 struct MarkerModel {
@@ -51,7 +56,7 @@ struct AssignedMarker {
   int stent = -1;   ///< device index
   int marker = -1;  ///< index into that stent's local_mm
   Vec2 position_px = Vec2::Zero();
-  int blob = -1;    ///< index of the blob it came from
+  int blob = -1;    ///< index of the blob it came from; −1: a stretched maximum
 };
 
 /// Found markers; blobs that none references are near no predicted marker (false
@@ -66,8 +71,12 @@ struct AssignedMarker {
 /// `pose_offset_px` (optional, per model): the mean offset from its predicted markers (best
 /// twist and senses, before the similarity) to their nearest blobs within 2r, px; NaN where
 /// no blob is within 2r. How far the stent's pose is off where its markers are.
+/// `stretched` (optional: detect_markers' stretched maxima): a marker still without a blob,
+/// of a stent with ≥ 3 markers found (its prediction corrected by their similarity), takes
+/// the nearest stretched maximum within r/2 of its prediction (AssignedMarker::blob = −1).
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
                                            double match_mm, double marker_diameter_px,
-                                           std::vector<double>* pose_offset_px = nullptr);
+                                           std::vector<double>* pose_offset_px = nullptr,
+                                           const std::vector<Vec2>* stretched = nullptr);
 
 }  // namespace evar::imaging

@@ -552,6 +552,23 @@ TEST(PhantomCaseMarkers, AMarkerOnTheEdgeOfAVertebrasEndPlateIsFound) {
   EXPECT_EQ(f.markers_false, 0);
 }
 
+// Bifurcated-20 seed 28 (an extra fixture case; an unseen seed of session 8): ring 0's
+// fourth marker sits at a strut's end just under a vertebra's end plate; the strut hanging
+// from it stretches its Hessian (eigenvalue ratio 0.43–0.50) even on the top-hat, so it was
+// round at no scale: 3 of 4 found. The other three fix its place, and the stretched maximum
+// there is taken (DetectionParams::stretched_markers): every marker of the observed stents
+// found within 1 px, none false.
+TEST(PhantomCaseMarkers, AMarkerAtAStrutsEndIsTakenWhereTheStentsOtherMarkersPlaceIt) {
+  const test::PhantomCaseId id{"bifurcated-20", 28};
+  const DetectedCase without = detected_without(id, {&imaging::DetectionParams::stretched_markers});
+  ASSERT_TRUE(without.obs[0].observed) << without.obs[0].reason;
+  EXPECT_EQ(without.obs[0].markers_px.size(), 3u);
+  const CaseFigures f = evaluate(id);
+  EXPECT_EQ(f.markers_on_observed, 4);
+  EXPECT_EQ(f.markers_found_on_observed, f.markers_on_observed);
+  EXPECT_EQ(f.markers_false, 0);
+}
+
 // Low-dose seed 20 (an extra fixture case): the wire map lost struts of every main ring —
 // all 7 fitted within 1.3 px of their truth, at 59–95 % on their own wire — so none was
 // trusted, and the refits between neighbours had none to start from: 0 of 20 observed
