@@ -230,6 +230,8 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
       for (const Vec2& q : detected) best = std::min(best, (q - p).norm());
       ++f.markers;
       f.markers_found += best <= 1.0;
+      if (std::getenv("EVAR_CASE_DEBUG") && best > 1.0)
+        std::printf("  stent %zu: truth marker (%.2f %.2f): nearest found marker %.2f px off\n", i, p.x(), p.y(), best);
       if (dc.obs[i].observed) {
         ++f.markers_on_observed;
         f.markers_found_on_observed += best <= 1.0;
