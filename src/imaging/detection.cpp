@@ -323,6 +323,11 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   std::vector<Vec2> stretched;  // stretched maxima, for the markers the others place
   const std::vector<Vec2> markers = detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected,
                                                    positioned && params.stretched_markers ? &stretched : nullptr);
+  if (!markers.empty()) {
+    std::string list;
+    for (const Vec2& m : markers) list += cat(" (", fixed(m.x(), 1), " ", fixed(m.y(), 1), ")");
+    log::debug("detect_stents: ", markers.size(), " marker blobs, strongest first:", list, "; ", stretched.size(), " stretched");
+  }
   if (params.ring_fit) {
     // The strongest blobs, as many as the device has markers, anchor the rings' chains.
     const std::vector<Vec2> strongest(markers.begin(), markers.begin() + std::min<std::ptrdiff_t>(expected, static_cast<std::ptrdiff_t>(markers.size())));

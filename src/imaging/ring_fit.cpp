@@ -792,28 +792,77 @@ void assign_leg_lines(const DetectionContext& ctx, const std::vector<std::size_t
 // at the right places only.
 constexpr double kMarkersComparePx2 = 3.0;
 
+// The chain's starts (`starts`, its first stent at arc length `place_mm` of line
+// `path_index`) moved `delta_mm` along the line, each by its own stretch of the line.
+std::vector<Vec2> starts_moved_along(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
+                                     double place_mm, const std::vector<Vec2>& starts, double delta_mm) {
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
+  const double first = branch_position_mm(ctx.stents[static_cast<std::size_t>(chain.front())]);
+  std::vector<Vec2> out = starts;
+  for (std::size_t k = 0; k < chain.size() && k < out.size(); ++k) {
+    const double s = place_mm + branch_position_mm(ctx.stents[static_cast<std::size_t>(chain[k])]) - first;
+    out[k] += path_point_at(path, s + delta_mm) - path_point_at(path, s);
+  }
+  return out;
+}
+
 // The wire alone may not tell a chain's place from one a whole number of stents away, or
 // tell it only narrowly (`places`: scan_chain's best and alternatives); its markers may:
 // the place within kMarkersComparePx2 of the best whose predicted markers have blobs, at
 // least half of them and 2 more than at any other such place. Its index in `places`, or −1.
+// Each place is also tried moved along the line by up to kMarkerSlideFraction of the
+// chain's smallest spacing (1 mm steps), its best support kept: where the wire of the
+// markers' own ring is too faint to hold the chain (low-dose s31: ring 0 over a vertebra),
+// the wire's place nearest the right one lies 3 mm off it, the markers 13.7 px from their
+// predictions. The chosen place's starts are moved so, unless it is the wire's best.
+constexpr double kMarkerSlideFraction = 0.3;
 int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
-                     const std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
+                     std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
   int expected = 0, best = -1, second = -1, chosen = -1;
+  double chosen_delta = 0.0;
+  double spacing_mm = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < branch.stents.size(); ++k)
+    spacing_mm = std::min(spacing_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents[k])]) -
+                                          branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents[k - 1])]));
+  const int slide_steps = std::isfinite(spacing_mm) ? static_cast<int>(std::floor(kMarkerSlideFraction * spacing_mm)) : 0;
   for (std::size_t q = 0; q < places.size(); ++q) {
     if (places[q].margin >= kMarkersComparePx2) continue;
-    const int support = marker_support(ctx, branch.stents, path_index, places[q].starts, blobs, match_mm, &expected);
+    int support = -1;
+    double delta = 0.0;
+    for (int step = 0; step <= 2 * slide_steps; ++step) {
+      // 0, +1, −1, +2, −2, ... mm: ties go to the smaller move.
+      const double d = (step % 2 == 1 ? 1.0 : -1.0) * ((step + 1) / 2);
+      const std::vector<Vec2> moved =
+          d == 0.0 ? places[q].starts : starts_moved_along(ctx, branch.stents, path_index, places[q].place_mm, places[q].starts, d);
+      const int sup = marker_support(ctx, branch.stents, path_index, moved, blobs, match_mm, &expected);
+      if (sup > support) {
+        support = sup;
+        delta = d;
+      }
+    }
     log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
-               fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs");
+               fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs",
+               delta != 0.0 ? cat(" moved ", fixed(delta, 0), " mm along the line") : std::string());
     if (support > best) {
       second = best;
       best = support;
       chosen = static_cast<int>(q);
+      chosen_delta = delta;
     } else {
       second = std::max(second, support);
     }
   }
   if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) return -1;
   log::debug("ring fit: branch ", branch.id, " placed by its markers (", best, " of ", expected, ")");
+  // Moved only where the markers overrule the wire's best place: where they agree, the wire
+  // holds the chain there (oblique s16: 4 of 4 markers 1 mm from the wire's best, its rings
+  // fitted within 0.35 px from it, 0.54 px from the moved one).
+  if (chosen_delta != 0.0 && chosen != 0) {
+    ChainPlace& c = places[static_cast<std::size_t>(chosen)];
+    c.starts = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts, chosen_delta);
+    c.starts_on_line = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts_on_line, chosen_delta);
+    c.place_mm += chosen_delta;
+  }
   return chosen;
 }
 

@@ -554,6 +554,28 @@ TEST(PhantomCaseMarkers, AMarkerOnTheEdgeOfAVertebrasEndPlateIsFound) {
   EXPECT_EQ(f.markers_false, 0);
 }
 
+// Low-dose seed 31 (an extra fixture case; an unseen seed of session 9): ring 0's wire over
+// a vertebra is too faint to hold the main body's chain, whose best place on the wire is one
+// spacing distal, and the wire's place nearest the right one lies 1 mm off it, where only 1
+// of ring 0's 4 clearly visible markers fell within the anchor's reach: every stent of the
+// case was refused as ambiguous. Each place is now also tried moved along the line by up to
+// 0.3 of a spacing; there 4 of 4 markers lie on blobs, and the main body is placed by them:
+// 5 of its 7 rings observed, each within the 1 px and 3 % of its truth.
+TEST(PhantomCasePlace, APlaceTheMarkersFindAMillimetreOffTheWiresIsTakenMovedOntoThem) {
+  const test::PhantomCaseId id{"low-dose", 31};
+  const DetectedCase dc(id);
+  int observed = 0;
+  for (std::size_t i = 0; i < 7; ++i)
+    if (dc.obs[i].observed) {
+      ++observed;
+      expect_observed_at_truth(dc, i);
+    }
+  EXPECT_GE(observed, 5);
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+}
+
 // Bifurcated-20 seed 28 (an extra fixture case; an unseen seed of session 8): ring 0's
 // fourth marker sits at a strut's end just under a vertebra's end plate; the strut hanging
 // from it stretches its Hessian (eigenvalue ratio 0.43–0.50) even on the top-hat, so it was
