@@ -810,60 +810,68 @@ std::vector<Vec2> starts_moved_along(const DetectionContext& ctx, const std::vec
 // tell it only narrowly (`places`: scan_chain's best and alternatives); its markers may:
 // the place within kMarkersComparePx2 of the best whose predicted markers have blobs, at
 // least half of them and 2 more than at any other such place. Its index in `places`, or −1.
-// Each place is also tried moved along the line by up to kMarkerSlideFraction of the
-// chain's smallest spacing (1 mm steps), its best support kept: where the wire of the
-// markers' own ring is too faint to hold the chain (low-dose s31: ring 0 over a vertebra),
-// the wire's place nearest the right one lies 3 mm off it, the markers 13.7 px from their
-// predictions. The chosen place's starts are moved so, unless it is the wire's best.
+// Where that settles nothing, each place is tried again moved along the line by up to
+// kMarkerSlideFraction of the chain's smallest spacing (1 mm steps), its best support kept:
+// where the wire of the markers' own ring is too faint to hold the chain (low-dose s31: ring
+// 0 over a vertebra), the wire's place nearest the right one can lie 1 mm off it, with 1 of
+// the ring's 4 markers on a blob there and 4 of 4 moved 1 mm. The chosen place's starts are
+// then moved so, unless it is the wire's best (where the markers agree, the wire holds it).
 constexpr double kMarkerSlideFraction = 0.3;
 int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
                      std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
-  int expected = 0, best = -1, second = -1, chosen = -1;
-  double chosen_delta = 0.0;
   double spacing_mm = std::numeric_limits<double>::infinity();
   for (std::size_t k = 1; k < branch.stents.size(); ++k)
     spacing_mm = std::min(spacing_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents[k])]) -
                                           branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents[k - 1])]));
   const int slide_steps = std::isfinite(spacing_mm) ? static_cast<int>(std::floor(kMarkerSlideFraction * spacing_mm)) : 0;
-  for (std::size_t q = 0; q < places.size(); ++q) {
-    if (places[q].margin >= kMarkersComparePx2) continue;
-    int support = -1;
-    double delta = 0.0;
-    for (int step = 0; step <= 2 * slide_steps; ++step) {
-      // 0, +1, −1, +2, −2, ... mm: ties go to the smaller move.
-      const double d = (step % 2 == 1 ? 1.0 : -1.0) * ((step + 1) / 2);
-      const std::vector<Vec2> moved =
-          d == 0.0 ? places[q].starts : starts_moved_along(ctx, branch.stents, path_index, places[q].place_mm, places[q].starts, d);
-      const int sup = marker_support(ctx, branch.stents, path_index, moved, blobs, match_mm, &expected);
-      if (sup > support) {
-        support = sup;
-        delta = d;
+  // First at the places as the wire gives them; moved only where that settles nothing (the
+  // moves cost 2 × slide_steps more predictions per place).
+  for (const int steps : {0, slide_steps}) {
+    int expected = 0, best = -1, second = -1, chosen = -1;
+    double chosen_delta = 0.0;
+    for (std::size_t q = 0; q < places.size(); ++q) {
+      if (places[q].margin >= kMarkersComparePx2) continue;
+      int support = -1;
+      double delta = 0.0;
+      for (int step = 0; step <= 2 * steps; ++step) {
+        // 0, +1, −1, +2, −2, ... mm: ties go to the smaller move.
+        const double d = (step % 2 == 1 ? 1.0 : -1.0) * ((step + 1) / 2);
+        const std::vector<Vec2> moved =
+            d == 0.0 ? places[q].starts : starts_moved_along(ctx, branch.stents, path_index, places[q].place_mm, places[q].starts, d);
+        const int sup = marker_support(ctx, branch.stents, path_index, moved, blobs, match_mm, &expected);
+        if (sup > support) {
+          support = sup;
+          delta = d;
+        }
+      }
+      log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
+                 fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs",
+                 delta != 0.0 ? cat(" moved ", fixed(delta, 0), " mm along the line") : std::string());
+      if (support > best) {
+        second = best;
+        best = support;
+        chosen = static_cast<int>(q);
+        chosen_delta = delta;
+      } else {
+        second = std::max(second, support);
       }
     }
-    log::debug("ring fit: branch ", branch.id, " placed at ", fixed(places[q].place_mm, 1), " mm (",
-               fixed(places[q].margin, 2), " px² worse than the best): ", support, " of ", expected, " markers on blobs",
-               delta != 0.0 ? cat(" moved ", fixed(delta, 0), " mm along the line") : std::string());
-    if (support > best) {
-      second = best;
-      best = support;
-      chosen = static_cast<int>(q);
-      chosen_delta = delta;
-    } else {
-      second = std::max(second, support);
+    if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) {
+      if (steps == 0 && slide_steps > 0 && expected >= 2) continue;
+      return -1;
     }
+    log::debug("ring fit: branch ", branch.id, " placed by its markers (", best, " of ", expected, ")");
+    // Moved only where the markers overrule the wire's best place: where they agree, the wire
+    // holds the chain there.
+    if (chosen_delta != 0.0 && chosen != 0) {
+      ChainPlace& c = places[static_cast<std::size_t>(chosen)];
+      c.starts = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts, chosen_delta);
+      c.starts_on_line = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts_on_line, chosen_delta);
+      c.place_mm += chosen_delta;
+    }
+    return chosen;
   }
-  if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) return -1;
-  log::debug("ring fit: branch ", branch.id, " placed by its markers (", best, " of ", expected, ")");
-  // Moved only where the markers overrule the wire's best place: where they agree, the wire
-  // holds the chain there (oblique s16: 4 of 4 markers 1 mm from the wire's best, its rings
-  // fitted within 0.35 px from it, 0.54 px from the moved one).
-  if (chosen_delta != 0.0 && chosen != 0) {
-    ChainPlace& c = places[static_cast<std::size_t>(chosen)];
-    c.starts = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts, chosen_delta);
-    c.starts_on_line = starts_moved_along(ctx, branch.stents, path_index, c.place_mm, c.starts_on_line, chosen_delta);
-    c.place_mm += chosen_delta;
-  }
-  return chosen;
+  return -1;
 }
 
 // Fills `fit` (fitted) from stent i's setup `s` and its projected model `curve`: the pose,
