@@ -45,9 +45,10 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # within the spacing slack; oblique:11: a ring in a sac on its truth, off the 3D middle of its
 # neighbours; oblique:27: two loose proximal rings 16–23 px off, one refused by its markers,
 # then refitted where they put it; bifurcated-20:28: a marker at a strut's end, stretched;
-# low-dose:31: the wire's place nearest the markers' 1 mm off them).
+# low-dose:31: the wire's place nearest the markers' 1 mm off them; fenestrated:31: two
+# markers overlapping in one blob).
 set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
-    fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31)
+    fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31)
 
 function(evar_add_phantom_case preset seed)
   add_test(NAME phantom_case.${preset}.s${seed}

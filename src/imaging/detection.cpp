@@ -321,8 +321,10 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     positioned = positioned && (st.markers == 0 || !st.marker_positions_mm.empty());
   }
   std::vector<Vec2> stretched;  // stretched maxima, for the markers the others place
+  std::vector<BlobShape> shapes;  // the blobs' shapes, for two markers overlapping in one
   const std::vector<Vec2> markers = detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected,
-                                                   positioned && params.stretched_markers ? &stretched : nullptr);
+                                                   positioned && params.stretched_markers ? &stretched : nullptr,
+                                                   positioned && params.marker_pair_shape ? &shapes : nullptr);
   if (!markers.empty()) {
     std::string list;
     for (const Vec2& m : markers) list += cat(" (", fixed(m.x(), 1), " ", fixed(m.y(), 1), ")");
@@ -467,7 +469,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
     }
     std::vector<double> pose_offset_px;
     const std::vector<AssignedMarker> found =
-        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm, &pose_offset_px, &stretched);
+        assign_markers(markers, models, params.marker_match_mm, ctx.marker_diameter_mm * ppm, &pose_offset_px, &stretched, &shapes);
     // A stent whose markers lie farther off its pose, on average, than the assignment's reach
     // is not where its ring model says (oblique s27 ring 0: a loose fit 15.6 px off its
     // truth, its 4 markers 9.0 px off their predictions, reach 6.8 px; every other stent of

@@ -105,6 +105,10 @@ struct DetectionParams {
   /// stretched maximum within half the reach of its corrected prediction (markers.hpp
   /// detect_markers, assign_markers): a marker at a strut's end under a vertebra's edge.
   bool stretched_markers = true;
+  /// Two markers sharing one blob are placed by the blob's own shape (its wide centroid ±
+  /// half the separation its covariance shows along their predicted direction) instead of
+  /// its centre ± half their predicted separation (markers.hpp assign_markers).
+  bool marker_pair_shape = true;
   /// Ring-model fit (ring_fit.hpp) after the separation, when the context has the device's
   /// wire and the view's projection: each stent's wire is then what its fitted ring explains.
   bool ring_fit = true;

@@ -38,9 +38,10 @@ double annulus_median(const cv::Mat& dark, double cu, double cv_, double r_in, d
 }  // namespace
 
 std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
-                                 int max_count, std::vector<Vec2>* stretched) {
+                                 int max_count, std::vector<Vec2>* stretched, std::vector<BlobShape>* shapes) {
   std::vector<Vec2> out;
   if (stretched) stretched->clear();
+  if (shapes) shapes->clear();
   max_count = std::max(max_count, expected);
   if (expected <= 0 || map.roi_width == 0) return out;
   const cv::Rect roi(map.roi_u0, map.roi_v0, map.roi_width, map.roi_height);
@@ -146,6 +147,34 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
     return std::any_of(peaks.begin(), peaks.end(), [&](const Candidate* q) { return std::hypot(q->u - c->u, q->v - c->v) < std::max(1.5, r0); });
   });
   std::vector<std::pair<int, int>> window;  // the centroid's pixels, reused
+  // Fills `window` with the pixels within rw of (cu, cvv) (roi pixels) that are not nearer
+  // another peak than c; returns the level half-way from the annulus background beyond rw
+  // up to the blob's height (its darkest 3 × 3 mean there).
+  auto fill_window = [&](const Candidate* c, double cu, double cvv, double rw) {
+    const double bg = annulus_median(dark, cu, cvv, rw, rw + std::max(2.0, c->radius_px));
+    const int R = static_cast<int>(std::ceil(rw));
+    const int iu = static_cast<int>(std::lround(cu)), iv = static_cast<int>(std::lround(cvv));
+    window.clear();
+    double peak = bg;
+    for (int dv = -R; dv <= R; ++dv)
+      for (int du = -R; du <= R; ++du) {
+        const int u = iu + du, v = iv + dv;
+        if (u < 1 || v < 1 || u + 1 >= dark.cols || v + 1 >= dark.rows) continue;
+        const double d2 = (u - cu) * (u - cu) + (v - cvv) * (v - cvv);
+        if (d2 > rw * rw) continue;
+        bool other = false;
+        for (const Candidate* q : peaks)
+          other = other || (q != c && (u - q->u) * (u - q->u) + (v - q->v) * (v - q->v) <
+                                          (u - c->u) * (u - c->u) + (v - c->v) * (v - c->v));
+        if (other) continue;
+        double mean3 = 0.0;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b) mean3 += dark.at<float>(v + a, u + b);
+        peak = std::max(peak, mean3 / 9.0);
+        window.push_back({u, v});
+      }
+    return bg + 0.5 * (peak - bg);
+  };
   auto centre_of = [&](const Candidate* c) -> Vec2 {
     // Sub-pixel centre: darkness-weighted centroid above half the blob's height over the
     // annulus background (its upper half, the disk's own symmetric core), twice (the
@@ -157,30 +186,7 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
     // (overlapping blobs are split at the bisector).
     double cu = c->u, cvv = c->v;
     for (int pass = 0; pass < 2; ++pass) {
-      const double rw = 1.5 * c->radius_px;
-      const double bg = annulus_median(dark, cu, cvv, rw, rw + std::max(2.0, c->radius_px));
-      const int R = static_cast<int>(std::ceil(rw));
-      const int iu = static_cast<int>(std::lround(cu)), iv = static_cast<int>(std::lround(cvv));
-      window.clear();
-      double peak = bg;
-      for (int dv = -R; dv <= R; ++dv)
-        for (int du = -R; du <= R; ++du) {
-          const int u = iu + du, v = iv + dv;
-          if (u < 1 || v < 1 || u + 1 >= dark.cols || v + 1 >= dark.rows) continue;
-          const double d2 = (u - cu) * (u - cu) + (v - cvv) * (v - cvv);
-          if (d2 > rw * rw) continue;
-          bool other = false;
-          for (const Candidate* q : peaks)
-            other = other || (q != c && (u - q->u) * (u - q->u) + (v - q->v) * (v - q->v) <
-                                            (u - c->u) * (u - c->u) + (v - c->v) * (v - c->v));
-          if (other) continue;
-          double mean3 = 0.0;
-          for (int a = -1; a <= 1; ++a)
-            for (int b = -1; b <= 1; ++b) mean3 += dark.at<float>(v + a, u + b);
-          peak = std::max(peak, mean3 / 9.0);
-          window.push_back({u, v});
-        }
-      const double level = bg + 0.5 * (peak - bg);
+      const double level = fill_window(c, cu, cvv, 1.5 * c->radius_px);
       double sw = 0.0, su = 0.0, sv = 0.0;
       for (const auto& [u, v] : window) {
         const double w = std::max(0.0, dark.at<float>(v, u) - level);
@@ -194,7 +200,34 @@ std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double ma
     }
     return {cu + roi.x, cvv + roi.y};
   };
-  for (const Candidate* c : peaks) out.push_back(centre_of(c));
+  // The blob's shape over 2.5 marker radii, above half its height (a wire passing by is
+  // fainter than that), pixels nearer another peak left to it.
+  auto shape_of = [&](const Candidate* c, const Vec2& centre) {
+    BlobShape b;
+    const double level = fill_window(c, centre.x() - roi.x, centre.y() - roi.y, 2.5 * c->radius_px);
+    double sw = 0.0;
+    Vec2 m = Vec2::Zero();
+    Eigen::Matrix2d mm = Eigen::Matrix2d::Zero();
+    for (const auto& [u, v] : window) {
+      const double w = std::max(0.0, dark.at<float>(v, u) - level);
+      const Vec2 p(u, v);
+      sw += w;
+      m += w * p;
+      mm += w * p * p.transpose();
+    }
+    if (sw <= 0.0) {
+      b.centroid_px = centre;
+      return b;
+    }
+    m /= sw;
+    b.centroid_px = m + Vec2(roi.x, roi.y);
+    b.covariance_px2 = mm / sw - m * m.transpose();
+    return b;
+  };
+  for (const Candidate* c : peaks) {
+    out.push_back(centre_of(c));
+    if (shapes) shapes->push_back(shape_of(c, out.back()));
+  }
   if (stretched)
     for (const Candidate* c : stretched_peaks) stretched->push_back(centre_of(c));
   return out;
@@ -249,7 +282,7 @@ std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vecto
 
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
                                            double match_mm, double marker_diameter_px, std::vector<double>* pose_offset_px,
-                                           const std::vector<Vec2>* stretched) {
+                                           const std::vector<Vec2>* stretched, const std::vector<BlobShape>* shapes) {
   if (pose_offset_px) pose_offset_px->assign(models.size(), std::numeric_limits<double>::quiet_NaN());
   struct Pair {
     double d;
@@ -345,12 +378,21 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
     const std::size_t k = static_cast<std::size_t>(p.model), j = static_cast<std::size_t>(p.marker);
     if (taken[k][j] || owner_model[static_cast<std::size_t>(p.blob)] != p.model) continue;
     const std::size_t i = static_cast<std::size_t>(owner_marker[static_cast<std::size_t>(p.blob)]);
-    const Vec2 half = 0.5 * (predicted[k][j] - predicted[k][i]);
+    Vec2 half = 0.5 * (predicted[k][j] - predicted[k][i]);
     if (2.0 * half.norm() >= marker_diameter_px) continue;
     auto it = std::find_if(out.begin(), out.end(), [&](const AssignedMarker& a) { return a.blob == p.blob; });
     if (it == out.end() || it->position_px != blobs[static_cast<std::size_t>(p.blob)]) continue;  // shared already
-    it->position_px = blobs[static_cast<std::size_t>(p.blob)] - half;
-    out.push_back({models[k].stent, static_cast<int>(j), blobs[static_cast<std::size_t>(p.blob)] + half, p.blob});
+    Vec2 centre = blobs[static_cast<std::size_t>(p.blob)];
+    if (shapes && static_cast<std::size_t>(p.blob) < shapes->size() && half.norm() > 0.0) {
+      // Two equal disks ±d/2 apart: the variance along their line exceeds the one across by d²/4.
+      const BlobShape& b = (*shapes)[static_cast<std::size_t>(p.blob)];
+      const Vec2 along = half.normalized(), across(-along.y(), along.x());
+      const double excess = along.dot(b.covariance_px2 * along) - across.dot(b.covariance_px2 * across);
+      centre = b.centroid_px;
+      if (excess > 0.0) half = std::sqrt(excess) * along;
+    }
+    it->position_px = centre - half;
+    out.push_back({models[k].stent, static_cast<int>(j), centre + half, p.blob});
     taken[k][j] = 1;
   }
   // A marker whose stent's other markers fix its place, with no round blob there: a

@@ -24,8 +24,16 @@ namespace evar::imaging {
 /// same way: a marker at a strut's end or on a vertebra's edge, the wire or the edge
 /// stretching its Hessian, among wire apices and crossings; assign_markers may take one
 /// only where a stent's other markers fix its place.
+/// `shapes` (optional) receives, per returned centre, the blob's darkness-weighted centroid
+/// and covariance (px²) above half its height over a disk of 2.5 marker radii: what
+/// assign_markers measures two overlapping markers' separation from.
+struct BlobShape {
+  Vec2 centroid_px = Vec2::Zero();
+  Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();
+};
 std::vector<Vec2> detect_markers(const WireMap& map, double px_per_mm, double marker_diameter_mm, int expected,
-                                 int max_count = -1, std::vector<Vec2>* stretched = nullptr);
+                                 int max_count = -1, std::vector<Vec2>* stretched = nullptr,
+                                 std::vector<BlobShape>* shapes = nullptr);
 
 /// What is known of an observed stent to predict where its markers appear (pixels).
 struct MarkerModel {
@@ -67,7 +75,9 @@ struct AssignedMarker {
 /// fitted to them corrects the prediction; then (blob, marker) pairs within r are taken
 /// nearest first, each blob and each marker at most once. Then a marker left without a blob
 /// shares its neighbour's when the two are predicted closer than `marker_diameter_px` (they
-/// overlap into one blob): both go to the blob's centroid ± half their predicted separation.
+/// overlap into one blob): both go to the blob's centroid ± half their predicted separation
+/// — with `shapes` (detect_markers'), the blob's wide centroid ± half the separation its
+/// covariance shows along their predicted direction, 2·√(var along − var across).
 /// `pose_offset_px` (optional, per model): the mean offset from its predicted markers (best
 /// twist and senses, before the similarity) to their nearest blobs within 2r, px; NaN where
 /// no blob is within 2r. How far the stent's pose is off where its markers are.
@@ -77,6 +87,7 @@ struct AssignedMarker {
 std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const std::vector<MarkerModel>& models,
                                            double match_mm, double marker_diameter_px,
                                            std::vector<double>* pose_offset_px = nullptr,
-                                           const std::vector<Vec2>* stretched = nullptr);
+                                           const std::vector<Vec2>* stretched = nullptr,
+                                           const std::vector<BlobShape>* shapes = nullptr);
 
 }  // namespace evar::imaging

@@ -554,6 +554,29 @@ TEST(PhantomCaseMarkers, AMarkerOnTheEdgeOfAVertebrasEndPlateIsFound) {
   EXPECT_EQ(f.markers_false, 0);
 }
 
+// Fenestrated seed 31 (an extra fixture case; an unseen seed of session 9): two rim markers
+// of ring 1's fenestration, 2.7 px apart, overlap into one blob. Shared at the blob's centre
+// ± half their predicted separation (1.2 px), one of them lay 1.94 px off its truth: 12 of 13
+// markers within 1 px, under the 95 %. Placed by the blob's own shape (its wide
+// centroid ± half the separation its covariance shows along their predicted direction,
+// DetectionParams::marker_pair_shape): 0.33 and 0.29 px off, 13 of 13, none false.
+TEST(PhantomCaseMarkers, TwoMarkersOverlappingInOneBlobArePlacedByItsShape) {
+  const test::PhantomCaseId id{"fenestrated", 31};
+  const DetectedCase without = detected_without(id, {&imaging::DetectionParams::marker_pair_shape}), dc(id);
+  const std::vector<Vec2> truth = {{448.05, 245.62}, {450.17, 247.32}};  // the pair, from the test's truth markers
+  auto nearest_px = [](const DetectedCase& d, const Vec2& t) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec2& q : d.obs[1].markers_px) best = std::min(best, (q - t).norm());
+    return best;
+  };
+  EXPECT_GT(std::max(nearest_px(without, truth[0]), nearest_px(without, truth[1])), 1.0);
+  for (const Vec2& t : truth) EXPECT_LE(nearest_px(dc, t), 1.0);
+  const CaseFigures f = evaluate(id);
+  EXPECT_EQ(f.markers_found, f.markers);
+  EXPECT_EQ(f.markers, 13);
+  EXPECT_EQ(f.markers_false, 0);
+}
+
 // Low-dose seed 31 (an extra fixture case; an unseen seed of session 9): ring 0's wire over
 // a vertebra is too faint to hold the main body's chain, whose best place on the wire is one
 // spacing distal, and the wire's place nearest the right one lies 1 mm off it, where only 1
