@@ -325,7 +325,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
   const std::vector<Vec2> markers = detect_markers(map, ppm, ctx.marker_diameter_mm, expected, positioned ? 2 * expected : expected,
                                                    positioned && params.stretched_markers ? &stretched : nullptr,
                                                    positioned && params.marker_pair_shape ? &shapes : nullptr);
-  if (!markers.empty()) {
+  if (!markers.empty() && log::level() <= log::Level::Debug) {  // the list is built only to be logged
     std::string list;
     for (const Vec2& m : markers) list += cat(" (", fixed(m.x(), 1), " ", fixed(m.y(), 1), ")");
     log::debug("detect_stents: ", markers.size(), " marker blobs, strongest first:", list, "; ", stretched.size(), " stretched");

@@ -350,10 +350,10 @@ namespace {
 // Stent i's expected markers where its fitted 3D pose puts them, projected (pixels). The
 // ring model's scaling of its unloaded wire (ring_fit.cpp) applied to the markers' local
 // positions, without its taper and oval.
-std::vector<Vec2> markers_of_fit(const DetectionContext& ctx, std::size_t i, const RingFit& f, double twist_rad) {
+std::vector<Vec2> markers_of_fit(const DetectionContext& ctx, std::size_t i, const RingFit& f) {
   const ExpectedStent& st = ctx.stents[i];
   const double r_scale = f.radius_mm / (0.5 * st.diameter_mm), h_scale = f.height_mm / st.height_mm;
-  const double c = std::cos(twist_rad), s = std::sin(twist_rad);
+  const double c = std::cos(f.twist_rad), s = std::sin(f.twist_rad);
   std::vector<Vec2> out;
   out.reserve(st.marker_positions_mm.size());
   for (const Vec3& m : st.marker_positions_mm) {
@@ -371,7 +371,7 @@ std::vector<Vec2> markers_of_fit(const DetectionContext& ctx, std::size_t i, con
 // centroid on its axis either way.
 Vec2 marker_offset_of_fit(const DetectionContext& ctx, std::size_t i, const RingFit& f, const std::vector<Vec2>& blobs,
                           double reach_px, int& found) {
-  const std::vector<Vec2> predicted = markers_of_fit(ctx, i, f, f.twist_rad);
+  const std::vector<Vec2> predicted = markers_of_fit(ctx, i, f);
   Vec2 centre = Vec2::Zero();
   for (const Vec2& p : predicted) centre += p;
   centre /= static_cast<double>(predicted.size());
