@@ -46,9 +46,10 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # neighbours; oblique:27: two loose proximal rings 16–23 px off, one refused by its markers,
 # then refitted where they put it; bifurcated-20:28: a marker at a strut's end, stretched;
 # low-dose:31: the wire's place nearest the markers' 1 mm off them; fenestrated:31: two
-# markers overlapping in one blob).
+# markers overlapping in one blob; oblique:14: a ring foreshortened over its neighbours in a
+# sac, fitting very closely at 88 % on its own wire).
 set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
-    fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31)
+    fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31 oblique:14)
 
 function(evar_add_phantom_case preset seed)
   add_test(NAME phantom_case.${preset}.s${seed}

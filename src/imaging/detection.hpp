@@ -179,6 +179,18 @@ struct DetectionParams {
   /// the 145 phantom cases of seeds 1–29 it is taken once, oblique s27 ring 0 (15.6 -> 0.2 px
   /// off its truth; ring 1 then 22.8 -> 0.2 px), and tried nowhere else.
   bool refit_by_markers = true;
+  /// Last, a main ring still refused only for too little of its model on its own wire is
+  /// trusted where its fit is very close — at most overlap_close_fit_cost_px2, below the
+  /// 0.13 px² of the cheapest fit found off its ring (max_ring_cost_px2) — with at least
+  /// overlap_close_fit_on_own_wire of it on its own wire, and its spacing then checked. Its
+  /// model measures it and its wire is cut to its model (as for a close fit): a ring seen
+  /// foreshortened over its neighbours in a sac lies on every part of its wire, but where
+  /// their struts cross or run beside its own the wire counts as theirs (oblique s14 ring 2:
+  /// 0.03 px², 88 % on its own wire, 0.8 px off its truth; refitted in place and between its
+  /// neighbours, 88–89 %). On the 165 phantom cases of seeds 1–33 it is taken there only: no
+  /// other refused main ring fits within 0.10 px² (the next, 0.31 px²).
+  double overlap_close_fit_cost_px2 = 0.10;
+  double overlap_close_fit_on_own_wire = 0.85;
   /// A trusted loose fit whose rigid model does not span its wire (the rings the hull of
   /// their pixels measured until session 7: a ring pressed irregular, tilted apex by apex —
   /// tube distal rings pressed into the narrowing, low-dose rings with struts missing) is

@@ -459,4 +459,27 @@ int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const Dete
   return taken;
 }
 
+std::vector<char> trust_overlapping_close_fits(const DetectionContext& ctx, const DetectionParams& params,
+                                               const std::vector<RingFit>& fits, std::vector<std::string>& status) {
+  std::vector<char> taken(fits.size(), 0);
+  DetectionParams overlapping = params;
+  overlapping.min_ring_on_wire = std::min(params.min_ring_on_wire, params.overlap_close_fit_on_own_wire);
+  bool any = false;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const RingFit& f = fits[i];
+    if (!f.fitted || ctx.stents[i].branch != 0 || status[i].empty() || f.cost > params.overlap_close_fit_cost_px2) continue;
+    // Refused by its own status (not its spacing or a neighbour's), and by its own wire alone.
+    if (status[i] != ring_status(f, params) || !ring_status(f, overlapping).empty()) continue;
+    log::debug("ring fit: stent ", i, " trusted as a close fit over its neighbours: ", fixed(f.cost, 2), " px², ",
+               fixed(100.0 * f.on_own_wire, 0), " % on its own wire");
+    status[i].clear();
+    taken[i] = 1;
+    any = true;
+  }
+  if (any) refuse_off_spacing(ctx, fits, params, status);
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (!status[i].empty()) taken[i] = 0;
+  return taken;
+}
+
 }  // namespace evar::imaging

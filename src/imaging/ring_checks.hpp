@@ -115,4 +115,14 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
 int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params, double near_px,
                      const std::vector<Vec2>& blobs, std::vector<RingFit>& fits, std::vector<std::string>& status);
 
+/// A main ring refused for too little of its model on its own wire alone (its ring_status
+/// with min_ring_on_wire lowered to overlap_close_fit_on_own_wire is clean) whose fit costs
+/// at most overlap_close_fit_cost_px2 is trusted (`status` cleared), then refused again where
+/// it is off its spacing (refuse_off_spacing). Returns, per stent, whether it was so trusted
+/// and still is. Why: a ring foreshortened over its neighbours in a sac lies on all its wire,
+/// but the wire where their struts cross or run beside its own counts as theirs
+/// (DetectionParams::overlap_close_fit_cost_px2).
+std::vector<char> trust_overlapping_close_fits(const DetectionContext& ctx, const DetectionParams& params,
+                                               const std::vector<RingFit>& fits, std::vector<std::string>& status);
+
 }  // namespace evar::imaging

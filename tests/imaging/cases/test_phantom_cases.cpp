@@ -738,6 +738,29 @@ TEST(PhantomCaseRefit, ARingBeyondItsLastNeighbourIsRefittedBesideTheChainsLine)
   expect_rescued_by({"bifurcated-20", 5}, &imaging::DetectionParams::refit_beside_chain, 6);
 }
 
+// Oblique seed 14's ring 2, foreshortened over rings 1 and 3 in the sac, fits at 0.03 px²
+// 0.8 px from its truth, but only 88 % of its model lies on wire no other ring explains (its
+// refits in place and between its neighbours: 88–89 %), so the own-wire bound (90 %)
+// refused it. A fit that close is trusted at 85 % (DetectionParams::
+// overlap_close_fit_cost_px2), measured by its model — its wire pixels' hull is 4.3 px off
+// — and its wire cut to its model: within the 1 px and 3 % (measured 0.78 px and
+// 0.3 %), every main ring of the case observed, none holding another's wire.
+TEST(PhantomCaseRefit, AVeryCloseFitOverItsNeighboursInASacIsTrustedAndMeasuredByItsModel) {
+  const test::PhantomCaseId id{"oblique", 14};
+  imaging::DetectionParams off;
+  off.overlap_close_fit_cost_px2 = 0.0;
+  const DetectedCase before(id, {}, off), after(id);
+  EXPECT_FALSE(before.obs[2].observed);
+  EXPECT_NE(before.obs[2].reason.find("lies on wire no other ring explains"), std::string::npos) << before.obs[2].reason;
+  expect_observed_at_truth(after, 2);
+  EXPECT_EQ(after.obs[2].measured_by, imaging::Measures::model);
+  for (std::size_t i = 0; i < after.obs.size(); ++i)
+    if (after.device.stents[i].branch == after.device.spec.branches.front().id) EXPECT_TRUE(after.obs[i].observed) << "stent " << i;
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+}
+
 // The ring fit runs on 2 threads: the answer must not depend on them.
 TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
   const test::PhantomCaseId id{"bifurcated-20", 1};
