@@ -204,6 +204,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // Last: a very close fit of a main ring that overlaps its neighbours (refused for its own
   // wire alone) is trusted, its spacing then checked (DetectionParams::overlap_close_fit_cost_px2).
   const std::vector<char> overlapping_close = trust_overlapping_close_fits(ctx, params, fits, status);
+  // Its model gives the ring's measures and its wire is cut to it: a close fit, or one of those.
+  auto measured_as_close = [&](std::size_t i) { return fits_closely(fits[i], params) || overlapping_close[i]; };
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
@@ -233,7 +235,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // 128 of its 1040 px ring 3's; 12.3 -> 3.4 % of its pixels another's, and the worst on the
   // 135 phantom cases 3.5 -> 3.4 %; no observation or measure changed).
   for (std::size_t i = 0; i < fits.size(); ++i) {
-    const bool close_and_trusted = status[i].empty() && (fits_closely(fits[i], params) || overlapping_close[i]);
+    const bool close_and_trusted = status[i].empty() && measured_as_close(i);
     if (!fits[i].fitted || ctx.stents[i].branch != 0 || !(under_other_branch[i] || close_and_trusted)) continue;
     const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
     std::erase_if(owned[i], [&](int g) {
@@ -265,7 +267,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // The lumen where the ring was fitted, not where the separation had put it (its device
     // check's upper bound on the diameter).
     if (f.lumen_radius_mm > 0.0) r.lumen_radius_mm = f.lumen_radius_mm;
-    r.model_fits = fits_closely(f, params) || (overlapping_close[i] && status[i].empty());
+    r.model_fits = measured_as_close(i);
     r.model_curve_px = f.curve_px;
     r.reason = status[i];
     r.deformed_curve_px.clear();
