@@ -142,7 +142,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double ppm = typical_px_per_mm(ctx);
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
-  std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm);
+  std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm, params.coned_fits);
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)

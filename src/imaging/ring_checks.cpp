@@ -194,7 +194,7 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           const bool faint = attempt > 0;
           if (faint && !params.refit_on_faint_wire) break;
           const Vec3 start = attempt == 2 ? Vec3(place.center_mm + across) : place.center_mm;
-          refit = refit_ring_at(map, ctx, fits, i, f.path, start, kHold, near_px, takes_wire, faint);
+          refit = refit_ring_at(map, ctx, fits, i, f.path, start, kHold, near_px, takes_wire, faint, params.coned_fits);
           why = refit.fitted ? ring_status(refit, params) : refit.reason;
           const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
           // A first fit that fitted closely but off its place, and a refit that fits closely
@@ -252,7 +252,7 @@ int refit_refused_in_place(const WireMap& map, const DetectionContext& ctx, cons
     if (!f.fitted || status[i].empty() || !f.reason.empty() || f.path < 0 || f.in_view < 0.95 || needs_close_fit[i] ||
         (ctx.branches.size() > 1 && ctx.stents[i].branch != 0) || f.on_own_wire >= params.min_ring_on_wire)
       continue;
-    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true, params.coned_fits);
     const bool close = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params, params.max_faint_refit_cost_px2);
     const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
     const bool in_place = std::abs(off_mm) <= 0.5 * params.spacing_slack_mm;
@@ -288,7 +288,7 @@ int refit_off_middle(const WireMap& map, const DetectionContext& ctx, const Dete
     const double first_off_mm = (f.center_mm - place.center_mm).dot(place.dir);
     if (std::abs(first_off_mm) <= 0.5 * params.spacing_slack_mm) continue;
     takes_wire[i] = 0;
-    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, place.center_mm, kHold, near_px, takes_wire, false);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, place.center_mm, kHold, near_px, takes_wire, false, params.coned_fits);
     takes_wire[i] = 1;
     const double off_mm = refit.fitted ? (refit.center_mm - place.center_mm).dot(place.dir) : 0.0;
     const bool better = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params) && refit.cost < f.cost &&
@@ -313,7 +313,7 @@ int tighten_loose_fits(const WireMap& map, const DetectionContext& ctx, const De
     const RingFit& f = before[i];
     if (!f.fitted || !status[i].empty() || f.path < 0 || (ctx.branches.size() > 1 && ctx.stents[i].branch != 0)) continue;
     if (fits_closely(f, params)) continue;  // close already
-    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, f.center_mm, kHold, near_px, takes_wire, true, params.coned_fits);
     const bool close = refit.fitted && ring_status(refit, params).empty() && fits_closely(refit, params);
     const double off_mm = refit.fitted ? (refit.center_mm - f.center_mm).dot(f.axis) : 0.0;
     // Where it was: the trusted fit's place along the axis, to within half the slack (two
@@ -430,7 +430,7 @@ int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const Dete
     const int expected = static_cast<int>(ctx.stents[i].marker_positions_mm.size());
     if (matched != expected || off.norm() <= 0.5 * reach_px) continue;
     const Vec3 start = f.center_mm + shift_across_ray_mm(ctx.projection, f.center_mm, off);
-    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, start, kHold, near_px, takes_wire, false);
+    RingFit refit = refit_ring_at(map, ctx, before, i, f.path, start, kHold, near_px, takes_wire, false, params.coned_fits);
     int refit_matched = 0;
     const Vec2 refit_off =
         refit.fitted ? marker_offset_of_fit(ctx, i, refit, blobs, 2.0 * reach_px, refit_matched) : Vec2::Zero();

@@ -85,6 +85,11 @@ struct RingProblem {
   std::vector<Vec3> local;   // unloaded wire samples (x', y', z'), mm
   double radius0_mm = 1.0, height0_mm = 1.0;
   double max_radius_mm = 1.0;  // the lumen's bound on the deployed radius
+  // The lumen's bounds on the proximal and distal rows' radii (each the widest lumen over
+  // its half of the ring, with the same slack): used instead of max_radius_mm on the middle
+  // radius where `rows_bound` (the coned search, search()). 0 = unknown.
+  double max_proximal_mm = 0.0, max_distal_mm = 0.0;
+  bool rows_bound = false;
   Vec3 center0 = Vec3::Zero(), axis0 = Vec3::UnitZ(), b1 = Vec3::UnitX(), b2 = Vec3::UnitY();
   Vec3 du_mm = Vec3::Zero(), dv_mm = Vec3::Zero();  // 3D shift per pixel of image motion at the start's depth
   double twist_period = 2.0 * kPi;
@@ -133,7 +138,13 @@ struct RingProblem {
       pen += 400.0 * e * e;
     };
     const double r = radius0_mm * std::exp(x[5]);
-    over(r, 0.55 * radius0_mm, std::min(radius0_mm, max_radius_mm));
+    if (rows_bound) {
+      // The rows' radii with the taper (point(): 1 ∓ taper at the proximal, distal apices).
+      over(r, 0.55 * radius0_mm, radius0_mm);
+      over(r * (1.0 - x[7]), 0.0, max_proximal_mm);
+      over(r * (1.0 + x[7]), 0.0, max_distal_mm);
+    } else
+      over(r, 0.55 * radius0_mm, std::min(radius0_mm, max_radius_mm));
     over(x[6], std::log(0.8), std::log(1.45));
     over(std::hypot(x[0], x[1]) / max_shift_px, 0.0, 1.0);
     over(std::hypot(x[2], x[3]), 0.0, std::tan(25.0 * kPi / 180.0));
@@ -329,6 +340,13 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   // centerline's radius being the inscribed sphere's.
   prob.max_radius_mm = lumen > 0.0 ? std::max(0.3 * prob.radius0_mm, 1.05 * lumen - 0.5 * ctx.wire_diameter_mm)
                                    : prob.radius0_mm;
+  if (lumen > 0.0) {
+    double proximal = 0.0, distal = 0.0;
+    for (std::size_t k = a; k <= near; ++k) proximal = std::max(proximal, lumen_at(path, k));
+    for (std::size_t k = near; k <= b; ++k) distal = std::max(distal, lumen_at(path, k));
+    prob.max_proximal_mm = std::max(0.3 * prob.radius0_mm, 1.05 * proximal - 0.5 * ctx.wire_diameter_mm);
+    prob.max_distal_mm = std::max(0.3 * prob.radius0_mm, 1.05 * distal - 0.5 * ctx.wire_diameter_mm);
+  }
   prob.axis0 = (path.points_mm[b] - path.points_mm[a]).normalized();
   prob.b1 = prob.axis0.unitOrthogonal();
   prob.b2 = prob.axis0.cross(prob.b1);
@@ -359,7 +377,7 @@ constexpr double kTiltedStartsAbovePx2 = 0.2;
 // Coarse grid (twist over one period × shift along and across the axis × two radii), then
 // Nelder–Mead from the four best distinct starts, from `warm` (if finite cost), from the
 // mirror of the best tilt and, for a fit still loose, from tilted starts. Updates s.x, s.cost.
-void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
+void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
   const RingProblem& prob = s.prob;
   const double h_px = prob.height0_mm * s.ppm, d_px = 2.0 * prob.radius0_mm * s.ppm;
   const Vec2 n(-s.axis_px.y(), s.axis_px.x());
@@ -437,6 +455,34 @@ void search(RingSetup& s, const WireDistance& dist, const Params* warm) {
     std::partial_sort(tilted.begin(), tilted.begin() + 2, tilted.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
     for (std::size_t k = 0; k < 2; ++k) descend(tilted[k].x);
   }
+}
+
+// A fit still loose where the lumen narrows or widens across the ring (a distal ring in
+// its neck): searched once more with each row's radius bounded by the lumen over its own
+// half of the ring instead of the middle radius by the lumen at the centre, and kept where
+// it fits better. The centre's bound holds a coned ring's wide row in (tube s20 ring 7:
+// 13.9 mm of lumen at its proximal end, 10.5 at its centre, its truth rows 12.3 and 9.4 mm;
+// fitted to its own truth wire alone the model was 3.3 px off at 0.57 px², coned 1.2 px at
+// 0.003 px²). Only loose fits: a close fit's radius is already its wire's, and the looser
+// bound lets a ring where the lumen widens take part of its neighbour's wire (tube s12
+// ring 3, with every fit so bounded: 90 -> 87 % on its own wire, refused).
+// The coned search replaces the first where its cost is at most this fraction of the first's:
+// a search from other starts lands on the same optimum a few 0.001 px² apart, and such a
+// tie must not move a fit (taking every cheaper one, tube s28 ring 3's tie at 0.211 -> 0.209
+// px² changed its later refits: measured 3.1 % narrow, where it had been 1.6 %).
+constexpr double kConedGain = 0.75;
+
+void search(RingSetup& s, const WireDistance& dist, const Params* warm, bool coned) {
+  search_once(s, dist, warm);
+  const RingProblem& prob = s.prob;
+  if (!coned || s.cost <= kTiltedStartsAbovePx2 || prob.max_proximal_mm <= 0.0 || prob.rows_bound) return;
+  const double centre_bound_mm = std::min(prob.radius0_mm, prob.max_radius_mm);
+  if (std::max(prob.max_proximal_mm, prob.max_distal_mm) < centre_bound_mm + 0.25) return;  // no wider row allowed
+  RingSetup cone = s;
+  cone.prob.rows_bound = true;
+  cone.r_scale = std::log(std::min(1.0, 0.5 * (prob.max_proximal_mm + prob.max_distal_mm) / prob.radius0_mm));
+  search_once(cone, dist, &s.x);
+  if (cone.cost < kConedGain * s.cost) s = std::move(cone);
 }
 
 // The projected model wire at parameters x (curve_of: at a setup's current pose), every sample of the device's wire.
@@ -922,7 +968,8 @@ void report_fit(const DetectionContext& ctx, std::size_t i, const RingSetup& s, 
 }  // namespace
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
-                               double near_px, const std::vector<Vec2>& marker_blobs, double marker_match_mm) {
+                               double near_px, const std::vector<Vec2>& marker_blobs, double marker_match_mm,
+                               bool coned_fits) {
   const std::size_t n = ctx.stents.size();
   require(start.size() == n, "fit_rings: expected one separation start per stent (", n, "), found ", start.size());
   std::vector<RingFit> fits(n);
@@ -933,7 +980,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     for_each_index(n, [&](std::size_t i, std::size_t) {
       fits[i].reason = set_up(ctx, i, start[i].path, start[i].center_px, 0.45, setups[i]);
       fits[i].fitted = fits[i].reason.empty();
-      if (fits[i].fitted) search(setups[i], all, nullptr);
+      if (fits[i].fitted) search(setups[i], all, nullptr, coned_fits);
     });
   } else {
     // Branches in turn, main first, then the legs with the most stents first: each chain
@@ -989,13 +1036,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         fits[i].reason = set_up(ctx, i, path_index, starts[k], 0.45, setups[i]);
         fits[i].fitted = fits[i].reason.empty();
         if (!fits[i].fitted) return;
-        search(setups[i], rest, nullptr);
+        search(setups[i], rest, nullptr, coned_fits);
         // Started beside the line: also fitted from the line itself, the better fit kept (the
         // scan's coarse lateral choice can take another ring's or the legs' wire).
         if (k < starts_on_line.size() && (starts_on_line[k] - starts[k]).norm() > 2.0) {
           RingSetup on_line;
           if (set_up(ctx, i, path_index, starts_on_line[k], 0.45, on_line).empty()) {
-            search(on_line, rest, nullptr);
+            search(on_line, rest, nullptr, coned_fits);
             if (on_line.cost < setups[i].cost) setups[i] = std::move(on_line);
           }
         }
@@ -1033,7 +1080,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     first_near.apply(taken, i, better, 0);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
-    search(trial, rest, &warm);
+    search(trial, rest, &warm, coned_fits);
     // Keep the refit if it explains the wire left to it at least as well as the first fit did.
     if (trial.cost <= setups[i].prob.cost(setups[i].x, rest)) {
       setups[i] = trial;
@@ -1073,7 +1120,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
                       int path_index, const Vec3& center_mm, double hold, double near_px, const std::vector<char>& takes_wire,
-                      bool faint_wire) {
+                      bool faint_wire, bool coned_fits) {
   require(i < fits.size() && fits.size() == ctx.stents.size() && takes_wire.size() == fits.size(), "refit_ring_at: stent ", i,
           " of ", fits.size(), " fits (", takes_wire.size(), " flags) for a device of ", ctx.stents.size(), " stents");
   RingFit fit;
@@ -1088,7 +1135,7 @@ RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std
   const NearSets near(map, others, near_px);
   near.apply(taken, i, [](std::size_t) { return true; }, 1);
   const WireDistance rest(map, &taken, &s.window, faint_wire), all(map, nullptr, nullptr, faint_wire);
-  search(s, rest, nullptr);
+  search(s, rest, nullptr, coned_fits);
   const std::vector<Vec2> curve =
       s.candidates.empty() ? curve_of(s, ctx.stents[i]) : choose_candidate(map, ctx.stents[i], rest, taken, near_px, s);
   report_fit(ctx, i, s, curve, all, rest, near_px, fit);

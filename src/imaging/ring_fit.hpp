@@ -73,9 +73,13 @@ struct RingFit {
 /// line where its wire fits as well a whole number of stents away: the place where blobs lie
 /// within `marker_match_mm` of its predicted markers (at least half of them and 2 more than
 /// at any other such place) is taken; else the branch's rings say it is ambiguous.
+/// `coned_fits` (DetectionParams::coned_fits): a loose fit where the lumen narrows or widens
+/// across the ring is searched again with each row's radius bounded by the lumen over its
+/// own half of the ring (a coned ring in its neck), kept where it fits much better.
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
                                const std::vector<StentRegion>& start, double near_px,
-                               const std::vector<Vec2>& marker_blobs = {}, double marker_match_mm = 2.5);
+                               const std::vector<Vec2>& marker_blobs = {}, double marker_match_mm = 2.5,
+                               bool coned_fits = true);
 
 /// Stent i fitted anew from the 3D point `center_mm` (where its trusted neighbours' fits and
 /// the device's spacing put it), beside centerline line `path_index`, held within `hold` ×
@@ -85,10 +89,10 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
 /// `faint_wire` the wire is also WireMap::faint (every pixel of the band or the lumen whose
 /// vesselness reaches the wire map's low threshold: the faint struts the hysteresis, the
 /// line filter or the band left out). Its RingFit::on_own_wire and cost are measured on that
-/// same wire.
+/// same wire. `coned_fits` as for fit_rings.
 RingFit refit_ring_at(const WireMap& map, const DetectionContext& ctx, const std::vector<RingFit>& fits, std::size_t i,
                       int path_index, const Vec3& center_mm, double hold, double near_px,
-                      const std::vector<char>& takes_wire, bool faint_wire = false);
+                      const std::vector<char>& takes_wire, bool faint_wire = false, bool coned_fits = true);
 
 // assign_to_rings (ring_assign.hpp) gives each fitted ring its wire pixels.
 

@@ -719,6 +719,40 @@ TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedMode
   }
 }
 
+// Tube seed 20's distal ring is coned in its neck: rows of 12.3 and 9.4 mm radius where the
+// lumen is 13.9 mm at its proximal end and 10.5 mm at its centre. Its rigid model, its
+// middle radius bounded by the centre's lumen, fitted loosely (0.95 px²) and too narrow, and
+// even deformed onto its wire it measured d_p 6.5 % narrow. Searched again with each row
+// bounded by the lumen over its own half (DetectionParams::coned_fits) it fits at 0.42 px²
+// and is measured within the 1 px and 3 % (measured 0.2 px and 0.6 %).
+TEST(PhantomCaseMeasures, AConedRingInItsNeckIsFittedWithEachRowBoundedByItsOwnLumen) {
+  const test::PhantomCaseId id{"tube", 20};
+  const DetectedCase before = detected_without(id, {&imaging::DetectionParams::coned_fits}), after(id);
+  const std::size_t i = 7;
+  ASSERT_TRUE(before.obs[i].observed) << before.obs[i].reason;
+  const test::ProjectedStentTruth t = before.truth_px(i);
+  EXPECT_GT(std::abs(before.obs[i].proximal_diameter_px / t.proximal_px - 1.0), 0.03) << "d_p already within 3 % without it";
+  expect_observed_at_truth(after, i);
+  const CaseFigures f = evaluate(id);
+  EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
+  EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+}
+
+// Oblique seed 16's ring 2, where the neck opens into the sac, and bifurcated-20 seed 36's
+// distal main ring, under the legs' gates, fitted loosely with their middle radius bounded
+// by the lumen at their centre and were refused (every refit of them too). Searched again
+// with each row bounded by its own half's lumen (DetectionParams::coned_fits) they are
+// observed at their truth (measured 0.26 px and 0.2 %; 0.12 px and 1.1 %).
+TEST(PhantomCaseRefit, ALooseRingWhereTheLumenChangesIsObservedOnceItsRowsAreBoundedApart) {
+  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"oblique", 16}, std::size_t{2}}, {test::PhantomCaseId{"bifurcated-20", 36}, 6}}) {
+    SCOPED_TRACE(id.name());
+    const Rescue r = expect_rescued_by(id, &imaging::DetectionParams::coned_fits, i);
+    const CaseFigures f = evaluate(id);
+    EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
+    EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
+  }
+}
+
 // Low-dose seed 5's main ring 5 lies under the legs' fits, so only a close fit of it is
 // trusted. Refitted between its neighbours with the legs' untrusted fits' wire taken away,
 // 77 % of its model lay on the rest (refused); on the faint wire, the legs' fits' wire
