@@ -407,13 +407,25 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
         has_model ? end_width(r.model_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt) : 0.0;
     const bool spans = model_dp >= o.proximal_diameter_px && model_dd >= o.distal_diameter_px;
     // A loose model that does not span its wire, deformed onto it (a pressed, irregular
-    // ring): its deformed wire measures the ring (DetectionParams::deform_loose_fits).
-    const bool deformed = has_model && !r.model_fits && !spans && r.deformed_curve_px.size() >= 3;
+    // ring): its deformed wire measures the ring (DetectionParams::deform_loose_fits) —
+    // unless it came out wider than the unloaded ring, which no deployed ring is: then
+    // clutter widened it and the hull, and the rigid model, held by the device's radius,
+    // measures the ring (DetectionParams::max_deformed_over_unloaded).
+    bool deformed = has_model && !r.model_fits && !spans && r.deformed_curve_px.size() >= 3;
+    double deformed_dp = 0.0, deformed_dd = 0.0;
+    bool wider_than_unloaded = false;
+    if (deformed) {
+      deformed_dp = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
+      deformed_dd = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+      const double widest_px = (1.0 + params.max_deformed_over_unloaded) * ctx.stents[i].diameter_mm * r.px_per_mm;
+      wider_than_unloaded = std::max(deformed_dp, deformed_dd) > widest_px;
+      deformed = !wider_than_unloaded;
+    }
     if (has_model)
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : "hull");
+                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
     auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, double dp, double dd, Measures how) {
@@ -429,13 +441,10 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       o.model_wire_px = curve;
       o.measured_by = how;
     };
-    if (has_model && (r.model_fits || spans))
+    if (has_model && (r.model_fits || spans || wider_than_unloaded))
       measure_by(r.model_curve_px, r.center_px, model_dp, model_dd, Measures::model);
     else if (deformed)
-      measure_by(r.deformed_curve_px, r.deformed_center_px,
-                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
-                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt),
-                 Measures::deformed_model);
+      measure_by(r.deformed_curve_px, r.deformed_center_px, deformed_dp, deformed_dd, Measures::deformed_model);
     // Never a silent wrong answer: a geometry the device cannot have is reported instead.
     std::string inconsistent =
         check_against_device(o, ctx.stents[i], r.px_per_mm, r.sin_tilt, ctx.wire_diameter_mm * r.px_per_mm,

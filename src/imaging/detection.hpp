@@ -210,6 +210,15 @@ struct DetectionParams {
   /// worst 5.3 -> 1.0 px (tube s15's distal ring), worst diameter 9.3 -> 1.9 % (low-dose s2
   /// ring 1: 0.8 %); 4 of the 21 came out 0.2–0.3 px worse, none beyond 1.0 px.
   bool deform_loose_fits = true;
+  /// ... but not where the deformed wire is wider, at either end, than the unloaded ring
+  /// (its diameter × the ring's px/mm) by more than this fraction: a deployed ring is never
+  /// wider than its unloaded self, so that width is clutter the deformed model followed (low-
+  /// dose s35 ring 2: the hull of its grown wire on a vertebra's pedicle edge, the deformed
+  /// d_d 1.037 × the unloaded ring, 1.3 px and 5.0 % off its truth). Then the rigid model
+  /// measures the ring, held at most as wide as the device (there 0.25 px and 0.8 %). On the
+  /// 190 phantom cases of seeds 1–38 the rings measured right by their deformed models are
+  /// at most 1.013 × their unloaded width (perspective across the ring's depth).
+  double max_deformed_over_unloaded = 0.025;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

@@ -719,6 +719,27 @@ TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedMode
   }
 }
 
+// Low-dose seed 35's ring 2 fits loosely (0.25 px²) and its rigid model, at the device's
+// radius, is narrower than the hull of its pixels: the wire grown from it reached a
+// vertebra's pedicle edge. Deformed onto those pixels it followed the edge, 1.037 × the
+// unloaded ring's width at its distal end, and measured the ring 1.3 px and 5.0 % off. A
+// deployed ring is never wider than its unloaded self (DetectionParams::
+// max_deformed_over_unloaded): the rigid model measures it then, within the 1 px
+// and 3 % (measured 0.25 px and 0.8 %).
+TEST(PhantomCaseMeasures, ADeformedModelWiderThanTheUnloadedRingGivesWayToTheRigidModel) {
+  const test::PhantomCaseId id{"low-dose", 35};
+  imaging::DetectionParams unbounded;
+  unbounded.max_deformed_over_unloaded = std::numeric_limits<double>::infinity();
+  const DetectedCase before(id, {}, unbounded), after(id);
+  const std::size_t i = 2;
+  ASSERT_TRUE(before.obs[i].observed) << before.obs[i].reason;
+  EXPECT_EQ(before.obs[i].measured_by, imaging::Measures::deformed_model);
+  const test::ProjectedStentTruth t = before.truth_px(i);
+  EXPECT_GT(std::abs(before.obs[i].distal_diameter_px / t.distal_px - 1.0), 0.03) << "d_d already within 3 % without the bound";
+  EXPECT_EQ(after.obs[i].measured_by, imaging::Measures::model);
+  expect_observed_at_truth(after, i);
+}
+
 // Tube seed 20's distal ring is coned in its neck: rows of 12.3 and 9.4 mm radius where the
 // lumen is 13.9 mm at its proximal end and 10.5 mm at its centre. Its rigid model, its
 // middle radius bounded by the centre's lumen, fitted loosely (0.95 px²) and too narrow, and
