@@ -49,10 +49,11 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # markers overlapping in one blob; oblique:14: a ring foreshortened over its neighbours in a
 # sac, fitting very closely at 88 % on its own wire; tube:20: a coned distal ring in its
 # neck; oblique:16, bifurcated-20:36: loose rings where the lumen changes across them;
-# low-dose:35: a deformed model pulled onto a vertebra's edge, wider than the unloaded ring).
+# low-dose:35: a deformed model pulled onto a vertebra's edge, wider than the unloaded ring;
+# low-dose:44: two opposite markers of an edge-on ring predicted within a marker's diameter).
 set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
     fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31 oblique:14 tube:20 oblique:16
-    bifurcated-20:36 low-dose:35)
+    bifurcated-20:36 low-dose:35 low-dose:44)
 
 function(evar_add_phantom_case preset seed)
   add_test(NAME phantom_case.${preset}.s${seed}

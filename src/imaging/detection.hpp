@@ -115,12 +115,12 @@ struct DetectionParams {
   /// A ring fitted loosely where the lumen narrows or widens across it (the distal ring in
   /// its neck, a ring where the neck opens into the sac) is searched again with each row's
   /// radius bounded by the lumen over its own half of the ring, not the middle radius by the
-  /// lumen at its centre, and that fit taken where it costs at most 3/4 of the first
+  /// lumen at its centre, and that fit taken where it costs at most 4/5 of the first
   /// (ring_fit.cpp search): a coned ring's wide row reaches past the centre's lumen (tube
   /// s20 ring 7: rows 12.3 and 9.4 mm in 13.9 mm of lumen at its proximal end and 10.5 at
-  /// its centre; its d_p 6.5 % narrow, coned 0.7 %). On the 190 phantom cases of seeds 1–38
-  /// it also gives bifurcated-20 s36 ring 6 and oblique s16 ring 2; no case fails a figure
-  /// it met before.
+  /// its centre; its d_p 6.5 % narrow, coned 0.7 %). On the 215 phantom cases of seeds 1–43
+  /// it also gives bifurcated-20 s36 ring 6, oblique s16 ring 2, low-dose s12 2 -> 4 rings,
+  /// and tube s40 ring 7's d_p 3.1 -> 1.2 % narrow; no case fails a figure it met before.
   bool coned_fits = true;
   double ring_reach_px = 2.0;   ///< a wire pixel within this (+ half a wire width) of a fitted ring's wire can be its
   double ring_margin_px = 1.0;  ///< ... if at least this much nearer to it than to any other ring's

@@ -250,6 +250,11 @@ std::vector<Vec2> predict_markers(const MarkerModel& m, double twist_rad, int ha
 
 namespace {
 
+// Two markers of one stent may share a blob only this close on the graft (mm): a
+// fenestration's rim markers are 4.2–6 mm apart (6 mm fenestration), a ring's markers a
+// quarter turn or more apart ≥ 14 mm (a 20 mm graft).
+constexpr double kMaxSharedBlobSeparationMm = 10.0;
+
 // Least-squares 2D similarity x -> s·R·x + t taking `from` onto `to` (Umeyama), its
 // rotation, scale and shift clamped to the given bounds (the pose's error budget).
 std::vector<Vec2> fit_similarity(const std::vector<Vec2>& from, const std::vector<Vec2>& to, const std::vector<Vec2>& apply,
@@ -380,6 +385,13 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
     const std::size_t i = static_cast<std::size_t>(owner_marker[static_cast<std::size_t>(p.blob)]);
     Vec2 half = 0.5 * (predicted[k][j] - predicted[k][i]);
     if (2.0 * half.norm() >= marker_diameter_px) continue;
+    // Only markers near each other on the graft (a fenestration's rim): two far apart meet
+    // in projection only where the ring is seen edge-on, and there the pose's tilt error
+    // parts them by their separation times that error — more than a marker (low-dose s44
+    // ring 0, markers 1 and 3 opposite on the ring: predicted 3.2 px apart, 6.1 px in truth;
+    // the one without a blob was put 2.6 px off its truth, on no marker).
+    const std::vector<Vec3>& local = models[k].local_mm;
+    if (i < local.size() && j < local.size() && (local[j] - local[i]).norm() > kMaxSharedBlobSeparationMm) continue;
     auto it = std::find_if(out.begin(), out.end(), [&](const AssignedMarker& a) { return a.blob == p.blob; });
     if (it == out.end() || it->position_px != blobs[static_cast<std::size_t>(p.blob)]) continue;  // shared already
     Vec2 centre = blobs[static_cast<std::size_t>(p.blob)];

@@ -469,8 +469,10 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
 // The coned search replaces the first where its cost is at most this fraction of the first's:
 // a search from other starts lands on the same optimum a few 0.001 px² apart, and such a
 // tie must not move a fit (taking every cheaper one, tube s28 ring 3's tie at 0.211 -> 0.209
-// px² changed its later refits: measured 3.1 % narrow, where it had been 1.6 %).
-constexpr double kConedGain = 0.75;
+// px² changed its later refits: measured 3.1 % narrow, where it had been 1.6 %). The real
+// gains measured are 23–57 % (tube s40 ring 7, an unseen seed: 0.386 -> 0.299 px², its
+// d_p 3.1 % narrow with 3/4, 1.2 % with 4/5).
+constexpr double kConedGain = 0.8;
 
 void search(RingSetup& s, const WireDistance& dist, const Params* warm, bool coned) {
   search_once(s, dist, warm);

@@ -577,6 +577,27 @@ TEST(PhantomCaseMarkers, TwoMarkersOverlappingInOneBlobArePlacedByItsShape) {
   EXPECT_EQ(f.markers_false, 0);
 }
 
+// Low-dose seed 44 (an extra fixture case; an unseen seed of session 11): ring 0 seen nearly
+// edge-on, its markers 1 and 3 — opposite on the ring, 28 mm apart — predicted 3.2 px apart,
+// under a marker's diameter, so the one left without a blob of its own was taken to share
+// marker 1's. In truth they are 6.1 px apart and marker 3 is too faint for a blob: put at
+// the blob's centre ± its shape, it lay 2.6 px off its truth, on no marker (a false
+// marker). Only markers within 10 mm of each other on the graft (a fenestration's rim) may
+// share a blob: two far apart meet in projection only edge-on, where the pose's tilt error
+// parts them by more than a marker. No false marker then, and marker 1 found within 1 px.
+TEST(PhantomCaseMarkers, MarkersFarApartOnTheGraftDoNotShareABlob) {
+  const test::PhantomCaseId id{"low-dose", 44};
+  const CaseFigures f = evaluate(id);
+  EXPECT_EQ(f.markers_false, 0);
+  const DetectedCase dc(id);
+  ASSERT_TRUE(dc.obs[0].observed) << dc.obs[0].reason;
+  const Vec2 marker1_truth(433.88, 63.31);  // from the test's truth markers (EVAR_CASE_DEBUG)
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Vec2& q : dc.obs[0].markers_px) nearest = std::min(nearest, (q - marker1_truth).norm());
+  EXPECT_LE(nearest, 1.0);
+  EXPECT_LE(dc.obs[0].markers_px.size(), 3u) << "marker 3 has no blob and must not be reported";
+}
+
 // Low-dose seed 31 (an extra fixture case; an unseen seed of session 9): ring 0's wire over
 // a vertebra is too faint to hold the main body's chain, whose best place on the wire is one
 // spacing distal, and the wire's place nearest the right one lies 1 mm off it, where only 1
