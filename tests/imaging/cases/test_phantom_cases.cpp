@@ -689,7 +689,9 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
 // the wrong part of their wire, 15.6 and 22.8 px off their truth, and were observed there;
 // ring 2 is refused for its fit, so no spacing check saw them. Ring 0's 4 markers lie 9.0 px
 // off its model's prediction (reach 6.8 px; ≤ 2.8 px on every other marker-bearing stent of
-// 135 cases): refused; ring 1, loose with no observed neighbour, is refused too. And ring 4,
+// 135 cases): refused; ring 1, loose with no observed neighbour, is refused too (since
+// session 11's coned fits its fit, refitted coned, lies only 86 % on its own wire and is
+// refused for that first: refused either way). And ring 4,
 // overlapping ring 3 in the foreshortened sac, held 12 % of ring 3's wire: a close fit now
 // keeps only the wire its model passes close to. These nets hold without the refit by the
 // markers (next test), which now puts both rings where they are.
@@ -699,7 +701,9 @@ TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNot
   EXPECT_FALSE(dc.obs[0].observed);
   EXPECT_NE(dc.obs[0].reason.find("its markers lie"), std::string::npos) << dc.obs[0].reason;
   EXPECT_FALSE(dc.obs[1].observed);
-  EXPECT_NE(dc.obs[1].reason.find("neither neighbour"), std::string::npos) << dc.obs[1].reason;
+  EXPECT_TRUE(dc.obs[1].reason.find("neither neighbour") != std::string::npos ||
+              dc.obs[1].reason.find("does not fit the wire") != std::string::npos)
+      << dc.obs[1].reason;
 }
 
 // The same case with the refit by the markers (DetectionParams::refit_by_markers): ring 0's
