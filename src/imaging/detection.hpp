@@ -112,7 +112,7 @@ struct DetectionParams {
   /// Ring-model fit (ring_fit.hpp) after the separation, when the context has the device's
   /// wire and the view's projection: each stent's wire is then what its fitted ring explains.
   bool ring_fit = true;
-  /// A ring fitted loosely where the lumen narrows or widens across it (the distal ring in
+  /// A main ring fitted loosely where the lumen narrows or widens across it (the distal ring in
   /// its neck, a ring where the neck opens into the sac) is searched again with each row's
   /// radius bounded by the lumen over its own half of the ring, not the middle radius by the
   /// lumen at its centre, and that fit taken where it costs at most 4/5 of the first

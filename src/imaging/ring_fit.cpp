@@ -465,7 +465,9 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
 // fitted to its own truth wire alone the model was 3.3 px off at 0.57 px², coned 1.2 px at
 // 0.003 px²). Only loose fits: a close fit's radius is already its wire's, and the looser
 // bound lets a ring where the lumen widens take part of its neighbour's wire (tube s12
-// ring 3, with every fit so bounded: 90 -> 87 % on its own wire, refused).
+// ring 3, with every fit so bounded: 90 -> 87 % on its own wire, refused). Main rings only
+// (fit_rings): the legs' fits only take their wire away from the main body's, and coned they
+// took a little more of it (oblique s41: 1.0 -> 1.9 % of a main ring's wire another's).
 // The coned search replaces the first where its cost is at most this fraction of the first's:
 // a search from other starts lands on the same optimum a few 0.001 px² apart, and such a
 // tie must not move a fit (taking every cheaper one, tube s28 ring 3's tie at 0.211 -> 0.209
@@ -1038,13 +1040,13 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         fits[i].reason = set_up(ctx, i, path_index, starts[k], 0.45, setups[i]);
         fits[i].fitted = fits[i].reason.empty();
         if (!fits[i].fitted) return;
-        search(setups[i], rest, nullptr, coned_fits);
+        search(setups[i], rest, nullptr, coned_fits && ctx.stents[i].branch == 0);
         // Started beside the line: also fitted from the line itself, the better fit kept (the
         // scan's coarse lateral choice can take another ring's or the legs' wire).
         if (k < starts_on_line.size() && (starts_on_line[k] - starts[k]).norm() > 2.0) {
           RingSetup on_line;
           if (set_up(ctx, i, path_index, starts_on_line[k], 0.45, on_line).empty()) {
-            search(on_line, rest, nullptr, coned_fits);
+            search(on_line, rest, nullptr, coned_fits && ctx.stents[i].branch == 0);
             if (on_line.cost < setups[i].cost) setups[i] = std::move(on_line);
           }
         }
@@ -1082,7 +1084,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     first_near.apply(taken, i, better, 0);
     RingSetup trial = setups[i];
     const Params warm = trial.x;
-    search(trial, rest, &warm, coned_fits);
+    search(trial, rest, &warm, coned_fits && ctx.stents[i].branch == 0);
     // Keep the refit if it explains the wire left to it at least as well as the first fit did.
     if (trial.cost <= setups[i].prob.cost(setups[i].x, rest)) {
       setups[i] = trial;

@@ -73,7 +73,7 @@ struct RingFit {
 /// line where its wire fits as well a whole number of stents away: the place where blobs lie
 /// within `marker_match_mm` of its predicted markers (at least half of them and 2 more than
 /// at any other such place) is taken; else the branch's rings say it is ambiguous.
-/// `coned_fits` (DetectionParams::coned_fits): a loose fit where the lumen narrows or widens
+/// `coned_fits` (DetectionParams::coned_fits): a loose main-ring fit where the lumen narrows or widens
 /// across the ring is searched again with each row's radius bounded by the lumen over its
 /// own half of the ring (a coned ring in its neck), kept where it fits much better.
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
