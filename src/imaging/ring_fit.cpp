@@ -335,17 +335,20 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   prob.radius0_mm = 0.5 * st.diameter_mm;
   prob.height0_mm = st.height_mm;
   const double lumen = lumen_at(path, near);
-  for (std::size_t k = a; k <= b; ++k) out.widest_lumen_mm = std::max(out.widest_lumen_mm, lumen_at(path, k));
+  // The widest lumen over each half of the ring (the centre's point in both).
+  double proximal = 0.0, distal = 0.0;
+  for (std::size_t k = a; k <= b; ++k) {
+    if (k <= near) proximal = std::max(proximal, lumen_at(path, k));
+    if (k >= near) distal = std::max(distal, lumen_at(path, k));
+  }
+  out.widest_lumen_mm = std::max(proximal, distal);
   // The wall holds the ring (its wire's centre half a wire inside); 5 % slack for the
   // centerline's radius being the inscribed sphere's.
-  prob.max_radius_mm = lumen > 0.0 ? std::max(0.3 * prob.radius0_mm, 1.05 * lumen - 0.5 * ctx.wire_diameter_mm)
-                                   : prob.radius0_mm;
+  const auto held_by = [&](double lumen_mm) { return std::max(0.3 * prob.radius0_mm, 1.05 * lumen_mm - 0.5 * ctx.wire_diameter_mm); };
+  prob.max_radius_mm = lumen > 0.0 ? held_by(lumen) : prob.radius0_mm;
   if (lumen > 0.0) {
-    double proximal = 0.0, distal = 0.0;
-    for (std::size_t k = a; k <= near; ++k) proximal = std::max(proximal, lumen_at(path, k));
-    for (std::size_t k = near; k <= b; ++k) distal = std::max(distal, lumen_at(path, k));
-    prob.max_proximal_mm = std::max(0.3 * prob.radius0_mm, 1.05 * proximal - 0.5 * ctx.wire_diameter_mm);
-    prob.max_distal_mm = std::max(0.3 * prob.radius0_mm, 1.05 * distal - 0.5 * ctx.wire_diameter_mm);
+    prob.max_proximal_mm = held_by(proximal);
+    prob.max_distal_mm = held_by(distal);
   }
   prob.axis0 = (path.points_mm[b] - path.points_mm[a]).normalized();
   prob.b1 = prob.axis0.unitOrthogonal();
@@ -1040,13 +1043,14 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
         fits[i].reason = set_up(ctx, i, path_index, starts[k], 0.45, setups[i]);
         fits[i].fitted = fits[i].reason.empty();
         if (!fits[i].fitted) return;
-        search(setups[i], rest, nullptr, coned_fits && ctx.stents[i].branch == 0);
+        const bool coned = coned_fits && ctx.stents[i].branch == 0;  // main rings only (search)
+        search(setups[i], rest, nullptr, coned);
         // Started beside the line: also fitted from the line itself, the better fit kept (the
         // scan's coarse lateral choice can take another ring's or the legs' wire).
         if (k < starts_on_line.size() && (starts_on_line[k] - starts[k]).norm() > 2.0) {
           RingSetup on_line;
           if (set_up(ctx, i, path_index, starts_on_line[k], 0.45, on_line).empty()) {
-            search(on_line, rest, nullptr, coned_fits && ctx.stents[i].branch == 0);
+            search(on_line, rest, nullptr, coned);
             if (on_line.cost < setups[i].cost) setups[i] = std::move(on_line);
           }
         }
