@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -152,37 +153,60 @@ struct RingProblem {
     over(std::hypot(x[8], x[9]), 0.0, 0.15);
     return pen;
   }
-  /// Sets the model's samples (and their 1/ρ², ρ their distance from the axis).
+  /// Sets the model's samples (and what the hot loop needs of each, `terms`).
   void set_local(std::vector<Vec3> samples) {
     local = std::move(samples);
-    inv_rho2.resize(local.size());
-    for (std::size_t k = 0; k < local.size(); ++k)
-      inv_rho2[k] = 1.0 / std::max(1e-12, local[k].x() * local[k].x() + local[k].y() * local[k].y());
-  }
-  // The hot loop: the pose's frame and the projection folded into one 3×4 map of the scaled
-  // local coordinates (sample() is the readable form of the same).
-  double cost(const Params& x, const WireDistance& dist) const {
-    const Pose p = pose(x);
-    Eigen::Matrix<double, 3, 4> frame;
-    frame << p.e1, p.e2, p.a, p.c;
-    const Eigen::Matrix<double, 3, 4> A = P->leftCols<3>() * frame + (Eigen::Matrix<double, 3, 4>() << Eigen::Matrix3d::Zero(), P->col(3)).finished();
-    const double c = std::cos(p.phi), s = std::sin(p.phi);
-    const double r_scale = p.r / radius0_mm, sh = p.h / height0_mm, taper = 2.0 * p.taper / height0_mm;
-    double sum = 0.0;
+    terms.resize(local.size());
     for (std::size_t k = 0; k < local.size(); ++k) {
       const Vec3& w = local[k];
-      const double xr = c * w.x() - s * w.y(), yr = s * w.x() + c * w.y();
-      const double sr = r_scale * (1.0 + taper * w.z()) * (1.0 + (p.ex * (xr * xr - yr * yr) + p.ey * 2.0 * xr * yr) * inv_rho2[k]);
-      const double X = sr * xr, Y = sr * yr, Z = sh * w.z();
-      const double hw = A(2, 0) * X + A(2, 1) * Y + A(2, 2) * Z + A(2, 3);
-      const double u = (A(0, 0) * X + A(0, 1) * Y + A(0, 2) * Z + A(0, 3)) / hw;
-      const double v = (A(1, 0) * X + A(1, 1) * Y + A(1, 2) * Z + A(1, 3)) / hw;
-      const double d = std::min(dist.at(u, v, tau_px), tau_px);
-      sum += d * d;
+      const double inv_rho2 = 1.0 / std::max(1e-12, w.x() * w.x() + w.y() * w.y());
+      terms[k] = {w.x(), w.y(), w.z(), (w.x() * w.x() - w.y() * w.y()) * inv_rho2, 2.0 * w.x() * w.y() * inv_rho2};
     }
-    return sum / static_cast<double>(local.size()) + penalty(x);
   }
-  std::vector<double> inv_rho2;  // per sample of `local`
+  // The hot loop: sample() folded into one affine map per pose. The twist is taken into the
+  // map's columns (the sample's x, y enter unrotated) and the oval's cos 2θ, sin 2θ terms
+  // rotate by 2φ, so that per sample there remain the radial scale, one 3-vector
+  // combination and the perspective division.
+  //
+  // With a finite `bound` the evaluation stops once the cost is sure to exceed it and returns
+  // +∞: callers that only ask whether the cost is below the bound (Nelder–Mead's reflection,
+  // expansion and contraction, the scan's running best) take the same decisions, on a
+  // fraction of the samples (checked every 16 samples).
+  double cost(const Params& x, const WireDistance& dist, double bound = std::numeric_limits<double>::infinity()) const {
+    const double pen = penalty(x);
+    const double n = static_cast<double>(local.size());
+    // Sum of squared distances beyond which the cost exceeds the bound (the relative margin
+    // keeps the rounding of sum / n + pen from deciding a tie the other way).
+    const double limit = (bound - pen) * n * (1.0 + 1e-12) + 1e-300;
+    const Pose p = pose(x);
+    // Homogeneous image point of local (X, Y, Z): P · (c + X e1 + Y e2 + Z a).
+    const Mat3 M = P->leftCols<3>();
+    const Vec3 A0 = M * p.e1, A1 = M * p.e2, A2 = M * p.a, A3 = M * p.c + P->col(3);
+    const double c = std::cos(p.phi), s = std::sin(p.phi);
+    const double r_scale = p.r / radius0_mm, sh = p.h / height0_mm, taper = 2.0 * p.taper / height0_mm;
+    // Rotated by φ: X = c x − s y, Y = s x + c y, so X A0 + Y A1 = x G0 + y G1.
+    const Vec3 G0 = c * A0 + s * A1, G1 = c * A1 - s * A0, G2 = sh * A2;
+    // (X² − Y²)/ρ² = cos 2φ a − sin 2φ b and 2XY/ρ² = sin 2φ a + cos 2φ b (a, b: the unrotated
+    // sample's): the oval term ex (…) + ey (…) = E1 a + E2 b.
+    const double c2 = c * c - s * s, s2 = 2.0 * s * c;
+    const double E1 = p.ex * c2 + p.ey * s2, E2 = p.ey * c2 - p.ex * s2;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      const SampleTerms& t = terms[k];
+      const double sr = r_scale * (1.0 + taper * t.z) * (1.0 + E1 * t.a + E2 * t.b);
+      const double hx = sr * (t.x * G0.x() + t.y * G1.x()) + t.z * G2.x() + A3.x();
+      const double hy = sr * (t.x * G0.y() + t.y * G1.y()) + t.z * G2.y() + A3.y();
+      const double hw = sr * (t.x * G0.z() + t.y * G1.z()) + t.z * G2.z() + A3.z();
+      const double inv = 1.0 / hw;
+      const double d = std::min(dist.at(hx * inv, hy * inv, tau_px), tau_px);
+      sum += d * d;
+      if ((k & 15u) == 15u && sum > limit) return std::numeric_limits<double>::infinity();
+    }
+    return sum / n + pen;
+  }
+  // Per sample of `local`: x, y, z (mm) and the oval's (x² − y²)/ρ², 2xy/ρ² (ρ² = x² + y²).
+  struct SampleTerms { double x, y, z, a, b; };
+  std::vector<SampleTerms> terms;
 };
 
 // Nelder–Mead on the kParams parameters from `x0` with initial steps `step`; `evals` at most.
@@ -213,11 +237,11 @@ Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Para
       return p;
     };
     const Params xr = along(-1.0);
-    const double fr = prob.cost(xr, dist);
+    const double fr = prob.cost(xr, dist, f[hi]);  // compared with f[lo], f[second], f[hi] only
     ++used;
     if (fr < f[lo]) {
       const Params xe = along(-2.0);
-      const double fe = prob.cost(xe, dist);
+      const double fe = prob.cost(xe, dist, fr);  // compared with fr only
       ++used;
       if (fe < fr) { v[hi] = xe; f[hi] = fe; } else { v[hi] = xr; f[hi] = fr; }
     } else if (fr < f[second]) {
@@ -225,7 +249,7 @@ Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Para
       f[hi] = fr;
     } else {
       const Params xc = fr < f[hi] ? along(-0.5) : along(0.5);
-      const double fc = prob.cost(xc, dist);
+      const double fc = prob.cost(xc, dist, std::min(fr, f[hi]));  // compared with min(fr, f[hi]) only
       ++used;
       if (fc < std::min(fr, f[hi])) {
         v[hi] = xc;
@@ -507,6 +531,10 @@ std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) { return
 std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve, double reach_px) {
   const int r = static_cast<int>(std::ceil(reach_px));
   std::vector<int> out;
+  // Each pixel once: the discs around consecutive curve points overlap ~10 times over.
+  // (Per thread, all clear between calls.)
+  thread_local std::vector<char> seen;
+  if (seen.size() < map.wire.size()) seen.assign(map.wire.size(), 0);
   for (std::size_t k = 0; k < curve.size(); ++k) {
     const Vec2 a = curve[k], b = curve[(k + 1) % curve.size()];
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
@@ -519,12 +547,15 @@ std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve,
           if (u < 0 || v < 0 || u >= map.width || v >= map.height) continue;
           if ((Vec2(u, v) - q).squaredNorm() > reach_px * reach_px) continue;
           const int g = u + map.width * v;
-          if (map.wire[static_cast<std::size_t>(g)]) out.push_back(g);
+          if (map.wire[static_cast<std::size_t>(g)] && !seen[static_cast<std::size_t>(g)]) {
+            seen[static_cast<std::size_t>(g)] = 1;
+            out.push_back(g);
+          }
         }
     }
   }
+  for (int g : out) seen[static_cast<std::size_t>(g)] = 0;
   std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -625,9 +656,28 @@ struct ChainPlace {
   std::vector<Vec2> starts;  // one per chain stent, as scan_chain returns them
   std::vector<Vec2> starts_on_line;  // the same with no lateral offset (where those differ, both are fitted)
 };
+// Cost profile of one stent shape along a line, and the best lateral offset (px) there
+// (on_line_px: the best shift with no lateral offset, the alternative start).
+struct ScanProfile { std::vector<float> cost; std::vector<Vec2> lateral_px, on_line_px; };
+// Profiles already computed on one state of the wire (the caller clears it when the wire
+// taken away changes): the legs' lines are scanned for every assignment of legs to lines
+// (assign_leg_lines) and then once more for the leg's own fit, and the two legs' rings
+// share shapes — each (line, stent wire) profile is computed once.
+struct ScanProfiles {
+  struct Entry { int path; double lateral_mm; const ExpectedStent* stent; ScanProfile profile; };
+  std::vector<Entry> entries;
+  const ScanProfile* find(int path, double lateral_mm, const ExpectedStent& st) const {
+    for (const Entry& e : entries)
+      if (e.path == path && e.lateral_mm == lateral_mm && e.stent->diameter_mm == st.diameter_mm &&
+          e.stent->height_mm == st.height_mm && e.stent->peaks == st.peaks && e.stent->wire_mm == st.wire_mm)
+        return &e.profile;
+    return nullptr;
+  }
+};
 std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>& chain, int path_index,
                              const WireDistance& dist, double lateral_mm, bool distal_end_free, double* ambiguity,
-                             double* best_score = nullptr, std::vector<ChainPlace>* alternatives = nullptr) {
+                             double* best_score = nullptr, std::vector<ChainPlace>* alternatives = nullptr,
+                             ScanProfiles* cache = nullptr) {
   *ambiguity = 0.0;
   if (chain.empty() || !has_model(ctx, static_cast<std::size_t>(chain[0]), path_index)) return {};
   const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
@@ -639,10 +689,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
     return branch_position_mm(ctx.stents[static_cast<std::size_t>(i)]) -
            branch_position_mm(ctx.stents[static_cast<std::size_t>(chain[0])]);
   };
-  // Cost profile of one stent shape along the line, and the best lateral offset (px) there.
-  // (on_line_px: the best shift with no lateral offset, the alternative start.)
-  struct Profile { std::vector<float> cost; std::vector<Vec2> lateral_px, on_line_px; };
-  std::vector<Profile> profiles;
+  std::vector<ScanProfile> profiles;
   std::vector<std::size_t> profile_of(chain.size());
   std::vector<std::size_t> shape_key;  // chain index of the stent whose shape each profile is
   for (std::size_t k = 0; k < chain.size(); ++k) {
@@ -654,8 +701,12 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
           std::abs(o.wire_length_mm - st.wire_length_mm) < 1e-6)
         found = q;
     }
-    if (found == profiles.size()) {
-      Profile prof;
+    const ScanProfile* cached = found == profiles.size() && cache ? cache->find(path_index, lateral_mm, st) : nullptr;
+    if (cached) {
+      profiles.push_back(*cached);
+      shape_key.push_back(k);
+    } else if (found == profiles.size()) {
+      ScanProfile prof;
       prof.cost.assign(n_s, 0.0f);
       prof.lateral_px.assign(n_s, Vec2::Zero());
       prof.on_line_px.assign(n_s, Vec2::Zero());
@@ -682,7 +733,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
             for (int across = -1; across <= 1; ++across) {
               const Vec2 shift = (l * lateral_step_px + across * 0.05 * 2.0 * light.radius0_mm * setup.ppm) * n;
               const Params x{shift.x(), shift.y(), 0.0, 0.0, t * light.twist_period / 8.0, setup.r_scale, 0.0, 0.0, 0.0, 0.0};
-              const double c = light.cost(x, dist);
+              const double c = light.cost(x, dist, l == 0 ? std::max(best, best_on_line) : best);
               if (c < best) {
                 best = c;
                 prof.lateral_px[j] = shift;
@@ -694,6 +745,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
             }
         prof.cost[j] = static_cast<float>(std::min(best, 9.0));  // a ring that cannot be there costs as one on no wire
       });
+      if (cache) cache->entries.push_back({path_index, lateral_mm, &st, prof});
       profiles.push_back(std::move(prof));
       shape_key.push_back(k);
     }
@@ -754,7 +806,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
     for (std::size_t k = 0; k < chain.size(); ++k) {
       const double s = place + offset(chain[k]);
       const double x = std::clamp((s - s_front) / kStepMm, 0.0, n_s - 1.0);
-      const Profile& prof = profiles[profile_of[k]];
+      const ScanProfile& prof = profiles[profile_of[k]];
       const std::size_t j = static_cast<std::size_t>(std::lround(x));
       starts.push_back(path_point_at(path, s) + (on_line ? prof.on_line_px[j] : prof.lateral_px[j]));
     }
@@ -814,13 +866,13 @@ int marker_support(const DetectionContext& ctx, const std::vector<int>& chain, i
 // whose chains, scanned with up to `lateral_mm` beside the line, score best in sum on
 // `rest`. Writes line_of[leg].
 void assign_leg_lines(const DetectionContext& ctx, const std::vector<std::size_t>& legs, const WireDistance& rest,
-                      double lateral_mm, std::vector<int>& line_of) {
+                      double lateral_mm, ScanProfiles& cache, std::vector<int>& line_of) {
   std::vector<std::vector<double>> score(legs.size(), std::vector<double>(ctx.paths.size(), 0.0));
   for (std::size_t l = 0; l < legs.size(); ++l)
     for (std::size_t p = 0; p < ctx.paths.size(); ++p) {
       double amb = 0.0;
       const std::vector<int>& ch = ctx.branches[legs[l]].stents;
-      const std::vector<Vec2> st = scan_chain(ctx, ch, static_cast<int>(p), rest, lateral_mm, true, &amb, &score[l][p]);
+      const std::vector<Vec2> st = scan_chain(ctx, ch, static_cast<int>(p), rest, lateral_mm, true, &amb, &score[l][p], nullptr, &cache);
       if (st.empty()) score[l][p] = std::numeric_limits<double>::infinity();
     }
   std::vector<int> perm(ctx.paths.size());
@@ -998,6 +1050,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       return ctx.branches[a].stents.size() > ctx.branches[b].stents.size();
     });
     std::vector<char> taken(map.wire.size(), 0);
+    ScanProfiles profiles;  // on the wire `taken` leaves: cleared when it changes
     double main_radius_mm = 0.0;
     for (int i : ctx.branches[0].stents) main_radius_mm = std::max(main_radius_mm, 0.5 * ctx.stents[static_cast<std::size_t>(i)].diameter_mm);
     // The legs' lines: the assignment of lines to legs (one line each) whose chains score
@@ -1008,16 +1061,19 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
     for (std::size_t b : order_b) {
       const std::vector<int>& chain = ctx.branches[b].stents;
       if (chain.empty()) continue;
+      // The wire left to this branch (before the first chain's, all of it: `all`).
+      std::optional<WireDistance> rest_here;
+      if (b != order_b.front()) rest_here.emplace(map, &taken);
+      const WireDistance& rest = rest_here ? *rest_here : all;
       if (b != order_b.front() && line_of[b] < 0 && order_b.size() > 1 && b == order_b[1])
         // First leg: choose the assignment for all legs now (main body's wire taken away).
-        assign_leg_lines(ctx, std::vector<std::size_t>(order_b.begin() + 1, order_b.end()), WireDistance(map, &taken),
-                         0.6 * main_radius_mm, line_of);
+        assign_leg_lines(ctx, std::vector<std::size_t>(order_b.begin() + 1, order_b.end()), rest,
+                         0.6 * main_radius_mm, profiles, line_of);
       const int path_index = line_of[b] >= 0 ? line_of[b] : start[static_cast<std::size_t>(chain.front())].path;
-      const WireDistance rest(map, &taken);
       double ambiguity = 0.0;
       const double lateral_mm = b == 0 ? -1.0 : 0.6 * main_radius_mm;
       std::vector<ChainPlace> places;
-      std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity, nullptr, &places);
+      std::vector<Vec2> starts = scan_chain(ctx, chain, path_index, rest, lateral_mm, b != 0, &ambiguity, nullptr, &places, &profiles);
       log::debug("ring fit: branch ", ctx.branches[b].id, " on centerline line ", path_index, ", place ambiguity ", ambiguity,
                  " px²");
       bool anchored = false;
@@ -1058,6 +1114,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
           fits[i].reason = cat("its branch's place along the centerline is ambiguous (the device's spacing fits as well ",
                                "a whole number of stents away: ", ambiguity, " px² apart)");
       });
+      profiles.entries.clear();
       for (int i : chain)
         if (fits[static_cast<std::size_t>(i)].fitted)
           mark_near(map, curve_of(setups[static_cast<std::size_t>(i)], ctx.stents[static_cast<std::size_t>(i)]), 1.5, taken);
