@@ -16,6 +16,8 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "imaging/measure.hpp"
+#include "imaging/near_distance.hpp"
+#include "imaging/parallel.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -49,17 +51,16 @@ public:
       u0_ = std::min(u0_, map.width - w_);
       v0_ = std::min(v0_, map.height - h_);
     }
-    cv::Mat src(h_, w_, CV_8U, cv::Scalar(255));
-    for (int y = 0; y < h_; ++y)
-      for (int x = 0; x < w_; ++x) {
-        const std::size_t g = static_cast<std::size_t>(u0_ + x) + static_cast<std::size_t>(map.width) * (v0_ + y);
-        const bool wire = map.wire[g] || (faint && map.faint[g]);
-        if (wire && !(excluded && (*excluded)[g])) src.at<unsigned char>(y, x) = 0;
-      }
-    cv::Mat dst;
-    cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    d_.assign(dst.begin<float>(), dst.end<float>());
+    const std::size_t width = static_cast<std::size_t>(map.width);
+    near_distances(w_, h_, [&](int x, int y) {
+      const std::size_t g = static_cast<std::size_t>(u0_ + x) + width * static_cast<std::size_t>(v0_ + y);
+      return (map.wire[g] || (faint && map.faint[g])) && !(excluded && (*excluded)[g]);
+    }, d_);
   }
+  // Distances are exact up to kNearDistancePx and that beyond (near_distances). The callers
+  // truncate at RingProblem::tau_px or test against near_px, a few px: a bilinear value mixes
+  // pixels within √2 px of each other, so where one corner is beyond the bound all four are
+  // beyond it less √2, past any truncation below that — the same as with exact distances.
   /// Bilinear distance at (u, v), px; `far` outside the box.
   double at(double u, double v, double far) const {
     const double x = u - u0_, y = v - v0_;
@@ -171,7 +172,7 @@ struct RingProblem {
   // With a finite `bound` the evaluation stops once the cost is sure to exceed it and returns
   // +∞: callers that only ask whether the cost is below the bound (Nelder–Mead's reflection,
   // expansion and contraction, the scan's running best) take the same decisions, on a
-  // fraction of the samples (checked every 16 samples).
+  // fraction of the samples (checked every 4 samples).
   double cost(const Params& x, const WireDistance& dist, double bound = std::numeric_limits<double>::infinity()) const {
     const double pen = penalty(x);
     const double n = static_cast<double>(local.size());
@@ -200,7 +201,7 @@ struct RingProblem {
       const double inv = 1.0 / hw;
       const double d = std::min(dist.at(hx * inv, hy * inv, tau_px), tau_px);
       sum += d * d;
-      if ((k & 15u) == 15u && sum > limit) return std::numeric_limits<double>::infinity();
+      if ((k & 3u) == 3u && sum > limit) return std::numeric_limits<double>::infinity();
     }
     return sum / n + pen;
   }
@@ -267,38 +268,6 @@ Params nelder_mead(const RingProblem& prob, const WireDistance& dist, const Para
   const std::size_t best = static_cast<std::size_t>(std::min_element(f.begin(), f.end()) - f.begin());
   *best_cost = f[best];
   return v[best];
-}
-
-// Worker threads for `n` independent fits: one per core, at most n. (Until session 6 only
-// from 12 fits on: short-lived threads' malloc arenas once made the next view's filters
-// fault their multi-MB buffers in again, wire map 30 -> 120 ms. detect_stents keeps its
-// wire map per thread between views since, and with threads for every device the rendered
-// 1024² tube's ring fit takes 75 ms instead of 130, its wire map still 30 ms; the same
-// observations on all 50 phantom cases.)
-std::size_t worker_count(std::size_t n) {
-  if (n < 2) return 1;
-  return std::max<std::size_t>(1, std::min<std::size_t>(n, std::thread::hardware_concurrency()));
-}
-
-// f(k, worker) for k in [0, n), on worker_count(n) threads (rings are fitted independently;
-// each writes only its own slots, so the result does not depend on the threads). `worker`
-// indexes scratch buffers the caller allocated beforehand: large buffers allocated in
-// short-lived threads made the next view's filters fault their pages in again.
-template <class F>
-void for_each_index(std::size_t n, F&& f) {
-  const std::size_t threads = worker_count(n);
-  if (threads <= 1) {
-    for (std::size_t k = 0; k < n; ++k) f(k, std::size_t{0});
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  auto work = [&](std::size_t worker) {
-    for (std::size_t k = next++; k < n; k = next++) f(k, worker);
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
 }
 
 // Lumen radius of the path at point index i (0 = unknown).
@@ -387,7 +356,8 @@ std::string set_up(const DetectionContext& ctx, std::size_t i, int path_index, c
   out.ppm = 1.0 / prob.du_mm.norm();
   prob.twist_period = 2.0 * kPi / st.peaks;
   prob.max_shift_px = shift_factor * st.height_mm * out.ppm;
-  prob.tau_px = std::max(2.0, 0.6 * out.ppm);
+  // (Below near_distances' exact range less the bilinear mix's √2: WireDistance.)
+  prob.tau_px = std::min(std::max(2.0, 0.6 * out.ppm), kNearDistancePx - 2.0);
   out.r_scale = std::log(std::min(1.0, prob.max_radius_mm / prob.radius0_mm));
   const double reach = std::max(prob.radius0_mm, 0.75 * prob.height0_mm) * out.ppm * 1.4 + prob.max_shift_px + prob.tau_px + 4.0;
   out.window = {static_cast<int>(std::floor(start_px.x() - reach)), static_cast<int>(std::floor(start_px.y() - reach)),
@@ -417,8 +387,9 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
         for (int rs = 0; rs < 2; ++rs) {
           const Vec2 shift = along * 0.12 * h_px * s.axis_px + across * 0.04 * d_px * n;
           const Params x{shift.x(), shift.y(), 0.0, 0.0, t * prob.twist_period / kTwists, s.r_scale + (rs ? std::log(0.88) : 0.0), 0.0, 0.0, 0.0, 0.0};
-          starts.push_back({prob.cost(x, dist), x});
+          starts.push_back({0.0, x});
         }
+  for_each_index(starts.size(), [&](std::size_t k, std::size_t) { starts[k].cost = prob.cost(starts[k].x, dist); });
   // The best starts that differ (twist by a sixth of its period, or position by a fifth of
   // the height): a ring seen from the side has twists that put its front and back wires
   // on one zig-zag, and those must not crowd out the one that covers both.
@@ -439,14 +410,24 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
   const Params step{0.1 * h_px, 0.1 * h_px, 0.08, 0.08, 0.125 * prob.twist_period, 0.05, 0.05, 0.04, 0.04, 0.04};
   s.cost = std::numeric_limits<double>::infinity();
   s.candidates.clear();
-  auto descend = [&](const Params& from) {
-    double c = 0.0;
-    Params x = nelder_mead(prob, dist, from, step, 400, &c);
-    x = nelder_mead(prob, dist, x, step, 250, &c);  // restart: Nelder–Mead stalls on the truncated cost
-    s.candidates.push_back({x, c});
-    if (c < s.cost) { s.cost = c; s.x = x; }
+  // Descents from several starts, side by side; their optima are taken in the starts' order
+  // (the first of equal costs wins), as one after the other would.
+  auto descend_all = [&](const std::vector<Params>& from) {
+    std::vector<std::pair<Params, double>> found(from.size());
+    for_each_index(from.size(), [&](std::size_t k, std::size_t) {
+      double c = 0.0;
+      Params x = nelder_mead(prob, dist, from[k], step, 400, &c);
+      x = nelder_mead(prob, dist, x, step, 250, &c);  // restart: Nelder–Mead stalls on the truncated cost
+      found[k] = {x, c};
+    });
+    for (const auto& [x, c] : found) {
+      s.candidates.push_back({x, c});
+      if (c < s.cost) { s.cost = c; s.x = x; }
+    }
   };
-  for (const Start& start : chosen) descend(start.x);
+  std::vector<Params> from;
+  for (const Start& start : chosen) from.push_back(start.x);
+  descend_all(from);
   // One view hardly tells a ring's tilt towards the source from the same tilt away from it
   // (the mirror image in the plane normal to the ray): descend from the mirror of the best.
   const RingProblem::Pose best = prob.pose(s.x);
@@ -457,7 +438,7 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
     Params m = s.x;
     m[2] = mirrored.dot(prob.b1) / mirrored.dot(prob.axis0);
     m[3] = mirrored.dot(prob.b2) / mirrored.dot(prob.axis0);
-    descend(m);
+    descend_all({m});
   }
   // A fit still loose after all that: descend from tilted starts too. The coarse grid's
   // axis is the centerline's, and the descents from it stay near it; a ring tilted ~20° off
@@ -475,12 +456,13 @@ void search_once(RingSetup& s, const WireDistance& dist, const Params* warm) {
         for (int t = 0; t < kTwists; ++t) {
           const Params x{0.0, 0.0, tan_tilt * std::cos(dir), tan_tilt * std::sin(dir), t * prob.twist_period / kTwists,
                          s.r_scale, 0.0, 0.0, 0.0, 0.0};
-          tilted.push_back({prob.cost(x, dist), x});
+          tilted.push_back({0.0, x});
         }
       }
     }
+    for_each_index(tilted.size(), [&](std::size_t k, std::size_t) { tilted[k].cost = prob.cost(tilted[k].x, dist); });
     std::partial_sort(tilted.begin(), tilted.begin() + 2, tilted.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
-    for (std::size_t k = 0; k < 2; ++k) descend(tilted[k].x);
+    descend_all({tilted[0].x, tilted[1].x});
   }
 }
 

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "imaging/parallel.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -682,10 +683,12 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       vis_hi[p] = std::max(vis_hi[p], path.arc_mm[k]);
     }
   }
-  std::vector<std::vector<FitResult>> fits(chains.size());
-  for (std::size_t c = 0; c < chains.size(); ++c)
-    for (std::size_t p = 0; p < n_paths; ++p)
-      fits[c].push_back(fit_chain(chains[c], ctx, profiles[p], ctx.paths[p], params, vis_lo[p], vis_hi[p]));
+  // Every chain on every line (independent template searches, one per core).
+  std::vector<std::vector<FitResult>> fits(chains.size(), std::vector<FitResult>(n_paths));
+  for_each_index(chains.size() * n_paths, [&](std::size_t k, std::size_t) {
+    const std::size_t c = k / n_paths, p = k % n_paths;
+    fits[c][p] = fit_chain(chains[c], ctx, profiles[p], ctx.paths[p], params, vis_lo[p], vis_hi[p]);
+  });
   // Chains to paths: distinct paths when there are enough, best total template score.
   const bool distinct = n_paths >= chains.size();
   std::vector<int> assign(chains.size(), 0), best_assign;

@@ -1,0 +1,65 @@
+#pragma once
+// Euclidean distance to the nearest wire pixel, exact up to kNearDistancePx (the ring fit's
+// chamfer truncates at a few px): per row the distance along the row, then down the columns
+// the minimum of dy² + that over the rows within kNearDistancePx — O(pixels × kNearDistancePx)
+// with no queue, against the whole-image exact transform it replaces (OpenCV's
+// DIST_MASK_PRECISE), whose values it reproduces bit for bit where they are <= the bound.
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace evar::imaging {
+
+/// Distances above this (px) are stored as this.
+constexpr int kNearDistancePx = 12;
+
+/// The distance OpenCV's exact transform gives a pixel at squared distance n (integer,
+/// n <= kNearDistancePx²) from the nearest zero pixel: sqrt(n) as that transform rounds it.
+const std::array<float, kNearDistancePx * kNearDistancePx + 1>& near_distance_values();
+
+/// Distance (px) from every pixel of a w × h grid to the nearest pixel where `is_wire(x, y)`,
+/// exact where <= kNearDistancePx, kNearDistancePx beyond; written to `out` (row-major).
+template <class IsWire>
+void near_distances(int w, int h, IsWire&& is_wire, std::vector<float>& out) {
+  constexpr int kFar = kNearDistancePx + 1;  // "farther than the bound" along a row
+  std::vector<int> row_sq(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<int> run(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    int last = -kFar - 1;
+    for (int x = 0; x < w; ++x) {
+      if (is_wire(x, y)) last = x;
+      run[static_cast<std::size_t>(x)] = std::min(kFar, x - last);
+    }
+    last = w + kFar;
+    int* sq = &row_sq[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+    for (int x = w - 1; x >= 0; --x) {
+      if (run[static_cast<std::size_t>(x)] == 0) last = x;
+      const int d = std::min(run[static_cast<std::size_t>(x)], std::min(kFar, last - x));
+      sq[x] = d * d;
+    }
+  }
+  // Exact for every d <= the bound: the nearest wire pixel's row is within it, and every term
+  // is the squared distance of some wire pixel.
+  const auto& value = near_distance_values();
+  constexpr int kBound2 = kNearDistancePx * kNearDistancePx;
+  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<int> best(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    std::fill(best.begin(), best.end(), kFar * kFar);
+    const int y0 = std::max(0, y - kNearDistancePx), y1 = std::min(h - 1, y + kNearDistancePx);
+    for (int yy = y0; yy <= y1; ++yy) {
+      const int dy2 = (yy - y) * (yy - y);
+      const int* r = &row_sq[static_cast<std::size_t>(yy) * static_cast<std::size_t>(w)];
+      for (int x = 0; x < w; ++x) best[static_cast<std::size_t>(x)] = std::min(best[static_cast<std::size_t>(x)], dy2 + r[x]);
+    }
+    float* o = &out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+    for (int x = 0; x < w; ++x) {
+      const int d2 = best[static_cast<std::size_t>(x)];
+      o[x] = d2 <= kBound2 ? value[static_cast<std::size_t>(d2)] : static_cast<float>(kNearDistancePx);
+    }
+  }
+}
+
+}  // namespace evar::imaging
