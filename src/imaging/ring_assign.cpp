@@ -8,6 +8,28 @@
 
 namespace evar::imaging {
 
+namespace {
+
+// OpenCV's exact transform's value (cv::DIST_MASK_PRECISE) at squared distance n <= max_n,
+// n integer: the distances this assignment took from that transform before it measured them
+// itself, the same floats. Built once per largest n asked for.
+const std::vector<float>& exact_distance_values(int max_n) {
+  thread_local std::vector<float> table;
+  if (static_cast<int>(table.size()) > max_n) return table;
+  const int c = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(max_n)))), size = 2 * c + 3;
+  cv::Mat src(size, size, CV_8U, cv::Scalar(255)), dst;
+  src.at<unsigned char>(c + 1, c + 1) = 0;
+  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  table.assign(static_cast<std::size_t>(max_n) + 1, 0.0f);
+  for (std::size_t n = 0; n < table.size(); ++n) table[n] = std::sqrt(static_cast<float>(n));  // not a sum of two squares: never read
+  for (int dy = -c; dy <= c; ++dy)
+    for (int dx = -c; dx <= c; ++dx)
+      if (dx * dx + dy * dy <= max_n) table[static_cast<std::size_t>(dx * dx + dy * dy)] = dst.at<float>(c + 1 + dy, c + 1 + dx);
+  return table;
+}
+
+}  // namespace
+
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings, double reach_px,
                                               double margin_px, const std::vector<double>& grow_px,
                                               std::vector<std::vector<int>>* ambiguous) {
@@ -26,6 +48,13 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   std::vector<int> r1(total, -1);
   const double max_grow = grow_px.empty() ? 0.0 : *std::max_element(grow_px.begin(), grow_px.end());
   const int pad = static_cast<int>(std::ceil(std::max(reach_px + margin_px, max_grow))) + 2;
+  // Distances (sub-pixels) up to the pad are exact, farther ones count as none: an assignment
+  // asks only whether a ring is within reach + margin (or the growth) of a pixel, and the
+  // second-nearest within the margin of the nearest — beyond both, any distance says no.
+  constexpr int kSub = 4;
+  const int kCapSub = kSub * pad, kCapSub2 = kCapSub * kCapSub;
+  const std::vector<float>& sub_distance = exact_distance_values(kCapSub2);
+  std::vector<std::vector<int>> curve_rows;
   for (std::size_t i = 0; i < n; ++i) {
     const RingFit& f = rings[i];
     if (!f.fitted || f.curve_px.empty()) continue;
@@ -39,8 +68,7 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
     const int u1 = std::min(map.roi_u0 + bw - 1, static_cast<int>(std::ceil(umax)) + pad);
     const int v1 = std::min(map.roi_v0 + bh - 1, static_cast<int>(std::ceil(vmax)) + pad);
     if (u1 <= u0 || v1 <= v0) continue;
-    // Sub-pixel curve: rasterise at 4× and take the distance transform there.
-    constexpr int kSub = 4;
+    // Sub-pixel curve: rasterise at 4× and measure the distance there.
     const int w = (u1 - u0 + 1) * kSub, h = (v1 - v0 + 1) * kSub;
     cv::Mat src(h, w, CV_8U, cv::Scalar(255));
     std::vector<cv::Point> pts;
@@ -49,14 +77,36 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
       pts.emplace_back(static_cast<int>(std::lround((q.x() - u0 + 0.5) * kSub - 0.5)),
                        static_cast<int>(std::lround((q.y() - v0 + 0.5) * kSub - 0.5)));
     cv::polylines(src, pts, true, cv::Scalar(0), 1, cv::LINE_8);
-    cv::Mat dst;
-    cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    // The curve's raster points, row by row (in x order): a wire pixel's distance is that of
+    // its sub-pixel centre to the nearest of them, searched outwards row by row from its own
+    // until the rows are farther than the nearest found (or than `pad`, beyond which no
+    // distance changes an assignment: see the cap below).
+    for (auto& r : curve_rows) r.clear();
+    curve_rows.resize(static_cast<std::size_t>(h));
+    for (int y = 0; y < h; ++y) {
+      const unsigned char* row = src.ptr<unsigned char>(y);
+      for (int x = 0; x < w; ++x)
+        if (row[x] == 0) curve_rows[static_cast<std::size_t>(y)].push_back(x);
+    }
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
         if (!map.wire[static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * v]) continue;
         const std::size_t g = local(u, v);
         const int x = (u - u0) * kSub + kSub / 2, y = (v - v0) * kSub + kSub / 2;
-        const float d = dst.at<float>(y, x) / kSub;
+        int best2 = kCapSub2 + 1;
+        for (int dy = 0; dy * dy < best2; ++dy)
+          for (const int yy : {y - dy, y + dy}) {
+            if (yy < 0 || yy >= h || (dy == 0 && yy != y)) continue;
+            const std::vector<int>& xs = curve_rows[static_cast<std::size_t>(yy)];
+            if (xs.empty()) continue;
+            const auto it = std::lower_bound(xs.begin(), xs.end(), x);
+            int dx = std::numeric_limits<int>::max();
+            if (it != xs.end()) dx = *it - x;
+            if (it != xs.begin()) dx = std::min(dx, x - *(it - 1));
+            if (dx <= kCapSub) best2 = std::min(best2, dy * dy + dx * dx);
+          }
+        if (best2 > kCapSub2) continue;  // beyond the cap: as far as no ring at all
+        const float d = sub_distance[static_cast<std::size_t>(best2)] / kSub;
         if (d < d1[g]) {
           d2[g] = d1[g];
           d1[g] = d;
