@@ -174,30 +174,53 @@ struct RingProblem {
   // expansion and contraction, the scan's running best) take the same decisions, on a
   // fraction of the samples (checked every 4 samples).
   double cost(const Params& x, const WireDistance& dist, double bound = std::numeric_limits<double>::infinity()) const {
-    const double pen = penalty(x);
+    return cost_at(pose_map(x), penalty(x), dist, bound);
+  }
+  // The pose folded into the map of a sample's local (x, y, z) to its homogeneous image point
+  // P · (c + X e1 + Y e2 + Z a), X, Y the twisted, scaled x, y.
+  struct PoseMap {
+    Vec3 G0, G1, G2, A3;          // x G0 + y G1 scaled, + z G2 + A3 (A3 = P · c)
+    double r_scale, taper, E1, E2;  // radial scale, its change along z, the oval's terms
+  };
+  /// P · c for the centre c of pose x: the one part of the map a shift of the ring changes.
+  Vec3 image_origin(const Params& x) const {
+    const Vec3 c = center0 + x[0] * du_mm + x[1] * dv_mm;
+    return P->leftCols<3>() * c + P->col(3);
+  }
+  PoseMap pose_map(const Params& x) const {
+    const Pose p = pose(x);
+    const Mat3 M = P->leftCols<3>();
+    const Vec3 A0 = M * p.e1, A1 = M * p.e2, A2 = M * p.a;
+    const double c = std::cos(p.phi), s = std::sin(p.phi);
+    PoseMap m;
+    m.r_scale = p.r / radius0_mm;
+    m.taper = 2.0 * p.taper / height0_mm;
+    // Rotated by φ: X = c x − s y, Y = s x + c y, so X A0 + Y A1 = x G0 + y G1.
+    m.G0 = c * A0 + s * A1;
+    m.G1 = c * A1 - s * A0;
+    m.G2 = (p.h / height0_mm) * A2;
+    m.A3 = image_origin(x);
+    // (X² − Y²)/ρ² = cos 2φ a − sin 2φ b and 2XY/ρ² = sin 2φ a + cos 2φ b (a, b: the unrotated
+    // sample's): the oval term ex (…) + ey (…) = E1 a + E2 b.
+    const double c2 = c * c - s * s, s2 = 2.0 * s * c;
+    m.E1 = p.ex * c2 + p.ey * s2;
+    m.E2 = p.ey * c2 - p.ex * s2;
+    return m;
+  }
+  /// cost() of the pose whose map is `m` and penalty `pen`.
+  double cost_at(const PoseMap& m, double pen, const WireDistance& dist,
+                 double bound = std::numeric_limits<double>::infinity()) const {
     const double n = static_cast<double>(local.size());
     // Sum of squared distances beyond which the cost exceeds the bound (the relative margin
     // keeps the rounding of sum / n + pen from deciding a tie the other way).
     const double limit = (bound - pen) * n * (1.0 + 1e-12) + 1e-300;
-    const Pose p = pose(x);
-    // Homogeneous image point of local (X, Y, Z): P · (c + X e1 + Y e2 + Z a).
-    const Mat3 M = P->leftCols<3>();
-    const Vec3 A0 = M * p.e1, A1 = M * p.e2, A2 = M * p.a, A3 = M * p.c + P->col(3);
-    const double c = std::cos(p.phi), s = std::sin(p.phi);
-    const double r_scale = p.r / radius0_mm, sh = p.h / height0_mm, taper = 2.0 * p.taper / height0_mm;
-    // Rotated by φ: X = c x − s y, Y = s x + c y, so X A0 + Y A1 = x G0 + y G1.
-    const Vec3 G0 = c * A0 + s * A1, G1 = c * A1 - s * A0, G2 = sh * A2;
-    // (X² − Y²)/ρ² = cos 2φ a − sin 2φ b and 2XY/ρ² = sin 2φ a + cos 2φ b (a, b: the unrotated
-    // sample's): the oval term ex (…) + ey (…) = E1 a + E2 b.
-    const double c2 = c * c - s * s, s2 = 2.0 * s * c;
-    const double E1 = p.ex * c2 + p.ey * s2, E2 = p.ey * c2 - p.ex * s2;
     double sum = 0.0;
     for (std::size_t k = 0; k < terms.size(); ++k) {
       const SampleTerms& t = terms[k];
-      const double sr = r_scale * (1.0 + taper * t.z) * (1.0 + E1 * t.a + E2 * t.b);
-      const double hx = sr * (t.x * G0.x() + t.y * G1.x()) + t.z * G2.x() + A3.x();
-      const double hy = sr * (t.x * G0.y() + t.y * G1.y()) + t.z * G2.y() + A3.y();
-      const double hw = sr * (t.x * G0.z() + t.y * G1.z()) + t.z * G2.z() + A3.z();
+      const double sr = m.r_scale * (1.0 + m.taper * t.z) * (1.0 + m.E1 * t.a + m.E2 * t.b);
+      const double hx = sr * (t.x * m.G0.x() + t.y * m.G1.x()) + t.z * m.G2.x() + m.A3.x();
+      const double hy = sr * (t.x * m.G0.y() + t.y * m.G1.y()) + t.z * m.G2.y() + m.A3.y();
+      const double hw = sr * (t.x * m.G0.z() + t.y * m.G1.z()) + t.z * m.G2.z() + m.A3.z();
       const double inv = 1.0 / hw;
       const double d = std::min(dist.at(hx * inv, hy * inv, tau_px), tau_px);
       sum += d * d;
@@ -584,8 +607,9 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
   for (const Vec2& q : curve) pts.emplace_back(static_cast<int>(std::lround(q.x())) - u0, static_cast<int>(std::lround(q.y())) - v0);
   cv::Mat line(h, w, CV_8U, cv::Scalar(255));
   cv::polylines(line, pts, true, cv::Scalar(0), 1, cv::LINE_8);
-  cv::Mat d;
-  cv::distanceTransform(line, d, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  // (Exact to kNearDistancePx, far past the reach asked about.)
+  std::vector<float> d;
+  near_distances(w, h, [&](int x, int y) { return line.at<unsigned char>(y, x) == 0; }, d);
   std::vector<cv::Point> hull;
   cv::convexHull(pts, hull);
   cv::Mat inside(h, w, CV_8U, cv::Scalar(0));
@@ -596,7 +620,7 @@ double unexplained_fraction(const WireMap& map, const std::vector<Vec2>& curve, 
     for (int x = 0; x < w; ++x) {
       const std::size_t g = static_cast<std::size_t>(u0 + x) + static_cast<std::size_t>(map.width) * (v0 + y);
       if (!map.wire[g] || taken[g] || !inside.at<unsigned char>(y, x)) continue;
-      (d.at<float>(y, x) <= reach_px ? explained : left) += 1;
+      (d[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] <= reach_px ? explained : left) += 1;
     }
   return explained + left > 0 ? static_cast<double>(left) / (explained + left) : 0.0;
 }
@@ -710,12 +734,15 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
         const int lateral_steps = room_mm > 0.0 ? 3 : 1;
         const double lateral_step_px = room_mm > 0.0 ? room_mm * setup.ppm / lateral_steps : 0.0;
         double best = std::numeric_limits<double>::infinity(), best_on_line = best;
-        for (int t = 0; t < 8; ++t)
+        for (int t = 0; t < 8; ++t) {
+          // One twist's map; the shifts change only its origin.
+          RingProblem::PoseMap map_t = light.pose_map(Params{0.0, 0.0, 0.0, 0.0, t * light.twist_period / 8.0, setup.r_scale, 0.0, 0.0, 0.0, 0.0});
           for (int l = -lateral_steps + 1; l < lateral_steps; ++l)
             for (int across = -1; across <= 1; ++across) {
               const Vec2 shift = (l * lateral_step_px + across * 0.05 * 2.0 * light.radius0_mm * setup.ppm) * n;
               const Params x{shift.x(), shift.y(), 0.0, 0.0, t * light.twist_period / 8.0, setup.r_scale, 0.0, 0.0, 0.0, 0.0};
-              const double c = light.cost(x, dist, l == 0 ? std::max(best, best_on_line) : best);
+              map_t.A3 = light.image_origin(x);
+              const double c = light.cost_at(map_t, light.penalty(x), dist, l == 0 ? std::max(best, best_on_line) : best);
               if (c < best) {
                 best = c;
                 prof.lateral_px[j] = shift;
@@ -725,6 +752,7 @@ std::vector<Vec2> scan_chain(const DetectionContext& ctx, const std::vector<int>
                 prof.on_line_px[j] = shift;
               }
             }
+        }
         prof.cost[j] = static_cast<float>(std::min(best, 9.0));  // a ring that cannot be there costs as one on no wire
       });
       if (cache) cache->entries.push_back({path_index, lateral_mm, &st, prof});

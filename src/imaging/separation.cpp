@@ -611,9 +611,10 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   const double tie_px = std::max(2.0, 0.75 * ppm);
   const double reach_px = params.band_factor * max_radius_mm * ppm * 1.2 + 2.0;
   std::vector<std::vector<float>> s_lo(n_paths), s_hi(n_paths), d(n_paths), lateral(n_paths);
-  auto parameterise_all = [&] {
-    for (std::size_t p = 0; p < n_paths; ++p)
+  auto parameterise_all = [&] {  // (each line's own outputs: one line per core)
+    for_each_index(n_paths, [&](std::size_t p, std::size_t) {
       parameterise(map, ctx.paths[p], pixels, max_radius_mm, s_lo[p], s_hi[p], d[p], &lateral[p]);
+    });
   };
   // Each line onto the device's own route, twice (the second pass sees the wire the first
   // one brought within reach).
