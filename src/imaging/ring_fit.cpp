@@ -20,6 +20,13 @@
 #include "imaging/parallel.hpp"
 
 namespace evar::imaging {
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define EVAR_RING_COST_AVX2 1  // RingProblem::cost_at's vectorised loop, taken where the CPU has AVX2
+#else
+#define EVAR_RING_COST_AVX2 0
+#endif
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -75,6 +82,12 @@ public:
     const double x = u - u0_, y = v - v0_;
     return x >= 0.0 && y >= 0.0 && x <= w_ - 1.0 && y <= h_ - 1.0;
   }
+  // The box and its distances, row-major (for the vectorised at() in RingProblem::cost_at).
+  int u0() const { return u0_; }
+  int v0() const { return v0_; }
+  int width() const { return w_; }
+  int height() const { return h_; }
+  const float* data() const { return d_.data(); }
 
 private:
   int u0_, v0_, w_ = 0, h_ = 0;
@@ -154,14 +167,18 @@ struct RingProblem {
     over(std::hypot(x[8], x[9]), 0.0, 0.15);
     return pen;
   }
-  /// Sets the model's samples (and what the hot loop needs of each, `terms`).
+  /// Sets the model's samples (and what the hot loop needs of each: tx … tb).
   void set_local(std::vector<Vec3> samples) {
     local = std::move(samples);
-    terms.resize(local.size());
+    for (auto* v : {&tx, &ty, &tz, &ta, &tb}) v->resize(local.size());
     for (std::size_t k = 0; k < local.size(); ++k) {
       const Vec3& w = local[k];
       const double inv_rho2 = 1.0 / std::max(1e-12, w.x() * w.x() + w.y() * w.y());
-      terms[k] = {w.x(), w.y(), w.z(), (w.x() * w.x() - w.y() * w.y()) * inv_rho2, 2.0 * w.x() * w.y() * inv_rho2};
+      tx[k] = w.x();
+      ty[k] = w.y();
+      tz[k] = w.z();
+      ta[k] = (w.x() * w.x() - w.y() * w.y()) * inv_rho2;
+      tb[k] = 2.0 * w.x() * w.y() * inv_rho2;
     }
   }
   // The hot loop: sample() folded into one affine map per pose. The twist is taken into the
@@ -214,23 +231,100 @@ struct RingProblem {
     // Sum of squared distances beyond which the cost exceeds the bound (the relative margin
     // keeps the rounding of sum / n + pen from deciding a tie the other way).
     const double limit = (bound - pen) * n * (1.0 + 1e-12) + 1e-300;
+#if EVAR_RING_COST_AVX2
+    // (EVAR_RING_COST_SCALAR set: the scalar loop everywhere, e.g. to compare the two.)
+    static const bool avx2 = __builtin_cpu_supports("avx2") && std::getenv("EVAR_RING_COST_SCALAR") == nullptr;
+    if (avx2) {
+      bool stopped = false;
+      const double sum = squared_distances_avx2(m, dist, limit, &stopped);
+      return stopped ? std::numeric_limits<double>::infinity() : sum / n + pen;
+    }
+#endif
     double sum = 0.0;
-    for (std::size_t k = 0; k < terms.size(); ++k) {
-      const SampleTerms& t = terms[k];
-      const double sr = m.r_scale * (1.0 + m.taper * t.z) * (1.0 + m.E1 * t.a + m.E2 * t.b);
-      const double hx = sr * (t.x * m.G0.x() + t.y * m.G1.x()) + t.z * m.G2.x() + m.A3.x();
-      const double hy = sr * (t.x * m.G0.y() + t.y * m.G1.y()) + t.z * m.G2.y() + m.A3.y();
-      const double hw = sr * (t.x * m.G0.z() + t.y * m.G1.z()) + t.z * m.G2.z() + m.A3.z();
-      const double inv = 1.0 / hw;
-      const double d = std::min(dist.at(hx * inv, hy * inv, tau_px), tau_px);
+    for (std::size_t k = 0; k < tx.size(); ++k) {
+      const double d = sample_distance(m, dist, k);
       sum += d * d;
       if ((k & 3u) == 3u && sum > limit) return std::numeric_limits<double>::infinity();
     }
     return sum / n + pen;
   }
+  /// Sample k's truncated distance to the wire at the pose mapped by `m`, px.
+  double sample_distance(const PoseMap& m, const WireDistance& dist, std::size_t k) const {
+    const double sr = m.r_scale * (1.0 + m.taper * tz[k]) * (1.0 + m.E1 * ta[k] + m.E2 * tb[k]);
+    const double hx = sr * (tx[k] * m.G0.x() + ty[k] * m.G1.x()) + tz[k] * m.G2.x() + m.A3.x();
+    const double hy = sr * (tx[k] * m.G0.y() + ty[k] * m.G1.y()) + tz[k] * m.G2.y() + m.A3.y();
+    const double hw = sr * (tx[k] * m.G0.z() + ty[k] * m.G1.z()) + tz[k] * m.G2.z() + m.A3.z();
+    const double inv = 1.0 / hw;
+    return std::min(dist.at(hx * inv, hy * inv, tau_px), tau_px);
+  }
+#if EVAR_RING_COST_AVX2
+  // The same sum, four samples at a time: the same operations in the same order on each
+  // lane (no fused multiply-add), the lanes' squares added one by one in the samples'
+  // order — the scalar loop's value bit for bit. Stops (setting `stopped`) where the scalar
+  // loop would.
+  __attribute__((target("avx2"))) double squared_distances_avx2(const PoseMap& m, const WireDistance& dist, double limit,
+                                                                bool* stopped) const {
+    const std::size_t n4 = tx.size() / 4 * 4;
+    const __m256d one = _mm256_set1_pd(1.0), tau = _mm256_set1_pd(tau_px);
+    const __m256d r_scale = _mm256_set1_pd(m.r_scale), taper = _mm256_set1_pd(m.taper);
+    const __m256d e1 = _mm256_set1_pd(m.E1), e2 = _mm256_set1_pd(m.E2);
+    const __m256d g0[3] = {_mm256_set1_pd(m.G0.x()), _mm256_set1_pd(m.G0.y()), _mm256_set1_pd(m.G0.z())};
+    const __m256d g1[3] = {_mm256_set1_pd(m.G1.x()), _mm256_set1_pd(m.G1.y()), _mm256_set1_pd(m.G1.z())};
+    const __m256d g2[3] = {_mm256_set1_pd(m.G2.x()), _mm256_set1_pd(m.G2.y()), _mm256_set1_pd(m.G2.z())};
+    const __m256d a3[3] = {_mm256_set1_pd(m.A3.x()), _mm256_set1_pd(m.A3.y()), _mm256_set1_pd(m.A3.z())};
+    const __m256d u0 = _mm256_set1_pd(dist.u0()), v0 = _mm256_set1_pd(dist.v0()), zero = _mm256_setzero_pd();
+    const __m256d umax = _mm256_set1_pd(dist.width() - 1.0), vmax = _mm256_set1_pd(dist.height() - 1.0);
+    const __m128i xcap = _mm_set1_epi32(dist.width() - 2), ycap = _mm_set1_epi32(dist.height() - 2);
+    const __m128i stride = _mm_set1_epi32(dist.width());
+    const float* d = dist.data();
+    double sum = 0.0;
+    alignas(32) double sq[4];
+    for (std::size_t k = 0; k < n4; k += 4) {
+      const __m256d x = _mm256_loadu_pd(&tx[k]), y = _mm256_loadu_pd(&ty[k]), z = _mm256_loadu_pd(&tz[k]);
+      const __m256d a = _mm256_loadu_pd(&ta[k]), b = _mm256_loadu_pd(&tb[k]);
+      const __m256d sr = _mm256_mul_pd(_mm256_mul_pd(r_scale, _mm256_add_pd(one, _mm256_mul_pd(taper, z))),
+                                       _mm256_add_pd(_mm256_add_pd(one, _mm256_mul_pd(e1, a)), _mm256_mul_pd(e2, b)));
+      __m256d h[3];
+      for (int c = 0; c < 3; ++c)
+        h[c] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(sr, _mm256_add_pd(_mm256_mul_pd(x, g0[c]), _mm256_mul_pd(y, g1[c]))),
+                                           _mm256_mul_pd(z, g2[c])),
+                             a3[c]);
+      const __m256d inv = _mm256_div_pd(one, h[2]);
+      // WireDistance::at on each lane.
+      const __m256d px = _mm256_sub_pd(_mm256_mul_pd(h[0], inv), u0), py = _mm256_sub_pd(_mm256_mul_pd(h[1], inv), v0);
+      const __m256d in = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(px, zero, _CMP_GE_OQ), _mm256_cmp_pd(py, zero, _CMP_GE_OQ)),
+                                       _mm256_and_pd(_mm256_cmp_pd(px, umax, _CMP_LE_OQ), _mm256_cmp_pd(py, vmax, _CMP_LE_OQ)));
+      const __m256d sx = _mm256_and_pd(in, px), sy = _mm256_and_pd(in, py);  // outside lanes read pixel 0
+      const __m128i xi = _mm_min_epi32(_mm256_cvttpd_epi32(sx), xcap), yi = _mm_min_epi32(_mm256_cvttpd_epi32(sy), ycap);
+      const __m256d fx = _mm256_sub_pd(sx, _mm256_cvtepi32_pd(xi)), fy = _mm256_sub_pd(sy, _mm256_cvtepi32_pd(yi));
+      const __m128i at0 = _mm_add_epi32(_mm_mullo_epi32(yi, stride), xi), at1 = _mm_add_epi32(at0, stride);
+      const __m256d r00 = _mm256_cvtps_pd(_mm_i32gather_ps(d, at0, 4)), r01 = _mm256_cvtps_pd(_mm_i32gather_ps(d + 1, at0, 4));
+      const __m256d r10 = _mm256_cvtps_pd(_mm_i32gather_ps(d, at1, 4)), r11 = _mm256_cvtps_pd(_mm_i32gather_ps(d + 1, at1, 4));
+      const __m256d gx = _mm256_sub_pd(one, fx), gy = _mm256_sub_pd(one, fy);
+      const __m256d top = _mm256_add_pd(_mm256_mul_pd(gx, r00), _mm256_mul_pd(fx, r01));
+      const __m256d bottom = _mm256_add_pd(_mm256_mul_pd(gx, r10), _mm256_mul_pd(fx, r11));
+      const __m256d bilinear = _mm256_add_pd(_mm256_mul_pd(gy, top), _mm256_mul_pd(fy, bottom));
+      const __m256d at = _mm256_blendv_pd(tau, bilinear, in);  // `far` = τ outside
+      const __m256d dd = _mm256_min_pd(tau, at);                // std::min(at, τ)
+      _mm256_store_pd(sq, _mm256_mul_pd(dd, dd));
+      sum += sq[0];
+      sum += sq[1];
+      sum += sq[2];
+      sum += sq[3];
+      if (sum > limit) {
+        *stopped = true;
+        return sum;
+      }
+    }
+    for (std::size_t k = n4; k < tx.size(); ++k) {
+      const double dk = sample_distance(m, dist, k);
+      sum += dk * dk;
+    }
+    return sum;
+  }
+#endif
   // Per sample of `local`: x, y, z (mm) and the oval's (x² − y²)/ρ², 2xy/ρ² (ρ² = x² + y²).
-  struct SampleTerms { double x, y, z, a, b; };
-  std::vector<SampleTerms> terms;
+  std::vector<double> tx, ty, tz, ta, tb;
 };
 
 // Nelder–Mead on the kParams parameters from `x0` with initial steps `step`; `evals` at most.
