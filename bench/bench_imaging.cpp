@@ -10,11 +10,17 @@
 // BM_DetectStentsRendered1024 / BM_DetectStentsBifurcated20: views rendered by
 // phantom::render_fluoro and contexts from build_detection_context (camera, device,
 // centerline), i.e. the full path the CLI runs, ring fit included.
+//
+// BM_DetectStentsPhantomBifurcated20: a deployed phantom case (bifurcated-20 seed 1) as the
+// CLI reads it.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
+
+#include <unistd.h>
 
 #include "carm/carm_geometry.hpp"
 #include "core/log.hpp"
@@ -26,6 +32,9 @@
 #include "phantom/config.hpp"
 #include "phantom/device_scene.hpp"
 #include "phantom/fluoro.hpp"
+#include "phantom/generate.hpp"
+#include "io/image_io.hpp"
+#include "io/mesh_io.hpp"
 
 using namespace evar;
 using namespace evar::imaging;
@@ -119,6 +128,48 @@ void BM_DetectStents1024(benchmark::State& state) {
   state.counters["observed"] = observed;
 }
 BENCHMARK(BM_DetectStents1024)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// A deployed case, the phantom's: `preset` at `seed` generated (the fem deployment in its
+// lumen, its C-arm view: 768² at 0.388 mm), written as `evardeploy phantom` writes it and
+// read back as `evardeploy detect` and the phantom-case tests read it — the detector's
+// real workload (crowded, bent and pressed rings; the refits), where the rendered views
+// above are undeployed devices.
+struct PhantomFixture {
+  Image2D view;
+  DetectionContext ctx;
+  int stents = 0, observed = 0;
+
+  PhantomFixture(const std::string& preset, std::uint64_t seed) {
+    const phantom::PhantomCase c =
+        phantom::generate_case(phantom::load_config(phantom::preset_path(EVAR_DATA_DIR, preset), "", seed));
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("evar-bench-" + preset + "-s" + std::to_string(seed) + "-" + std::to_string(::getpid()));
+    phantom::write_case_folder(c, dir.string());
+    const io::CaseSpec spec = io::load_case((dir / "case.json").string());
+    const device::Device dev = device::build_device(io::read_device(spec.device_file));
+    stents = static_cast<int>(dev.stents.size());
+    const carm::Camera cam = carm::from_view(spec.views.at(0), "bench case views[0]");
+    view = io::read_image2d(spec.views[0].image);
+    view.spacing_mm = Vec2::Constant(spec.views[0].pixel_pitch_mm.value());
+    ctx = build_detection_context(dev, io::read_centerline(*spec.centerline_file), cam, view.width, view.height,
+                                  "bench " + preset);
+    std::filesystem::remove_all(dir);
+    for (const auto& o : detect_stents(view, ctx)) observed += o.observed;
+  }
+};
+
+// bifurcated-20 seed 1 (the phantom-case suite's bifurcated_20_s1: 7 of 20 observed).
+void BM_DetectStentsPhantomBifurcated20(benchmark::State& state) {
+  if (std::getenv("EVAR_BENCH_VERBOSE")) log::set_level(log::Level::Debug);
+  static const PhantomFixture f("bifurcated-20", 1);
+  state.counters["observed"] = f.observed;
+  state.counters["stents"] = f.stents;
+  for (auto _ : state) {
+    const auto obs = detect_stents(f.view, f.ctx);
+    benchmark::DoNotOptimize(obs.data());
+  }
+}
+BENCHMARK(BM_DetectStentsPhantomBifurcated20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
