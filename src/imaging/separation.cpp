@@ -620,7 +620,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
   // one brought within reach).
   for (int iter = 0; iter < 2; ++iter) {
     parameterise_all();
-    for (std::size_t p = 0; p < n_paths; ++p) {
+    for_each_index(n_paths, [&](std::size_t p, std::size_t) {  // (each line its own)
       std::vector<char> use(pixels.size(), 0);
       for (std::size_t k = 0; k < pixels.size(); ++k) {
         float dmin = kFar;
@@ -628,7 +628,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
         use[k] = d[p][k] <= reach_px && d[p][k] <= dmin + tie_px;
       }
       recentre_path(ctx.paths[p], s_lo[p], s_hi[p], lateral[p], use, max_radius_mm, single_branch);
-    }
+    });
   }
   parameterise_all();
   std::vector<std::vector<char>> candidate(n_paths, std::vector<char>(pixels.size(), 0));
@@ -709,7 +709,8 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
     if (i == assign.size()) break;
   }
 
-  for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+  // Each chain's centres and boundaries (its own outputs only: one chain per core).
+  for_each_index(chains.size(), [&](std::size_t ci, std::size_t) {
     Chain& c = chains[ci];
     c.path = best_assign[ci];
     const FitResult& f = fits[ci][static_cast<std::size_t>(c.path)];
@@ -757,7 +758,7 @@ std::vector<StentRegion> separate_stents(const WireMap& map, const DetectionCont
       c.low_mm = c.center_mm.front() - half_reach(0);
       c.high_mm = c.center_mm.back() + half_reach(m - 1);
     }
-  }
+  });
 
   // The resolved profile of a chain: every assigned pixel once, at the one of its two
   // candidate arc lengths nearer its stent's fitted centre.
