@@ -24,7 +24,9 @@ const std::array<float, kNearDistancePx * kNearDistancePx + 1>& near_distance_va
 template <class IsWire>
 void near_distances(int w, int h, IsWire&& is_wire, std::vector<float>& out) {
   constexpr int kFar = kNearDistancePx + 1;  // "farther than the bound" along a row
-  std::vector<int> row_sq(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  // Squared distances are small integers, exact in float (whose min vectorises on SSE2).
+  std::vector<float> row_sq(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<char> row_has_wire(static_cast<std::size_t>(h), 0);
   std::vector<int> run(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
     int last = -kFar - 1;
@@ -33,30 +35,33 @@ void near_distances(int w, int h, IsWire&& is_wire, std::vector<float>& out) {
       run[static_cast<std::size_t>(x)] = std::min(kFar, x - last);
     }
     last = w + kFar;
-    int* sq = &row_sq[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+    float* sq = &row_sq[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
     for (int x = w - 1; x >= 0; --x) {
       if (run[static_cast<std::size_t>(x)] == 0) last = x;
       const int d = std::min(run[static_cast<std::size_t>(x)], std::min(kFar, last - x));
-      sq[x] = d * d;
+      sq[x] = static_cast<float>(d * d);
     }
+    row_has_wire[static_cast<std::size_t>(y)] = last < w;
   }
   // Exact for every d <= the bound: the nearest wire pixel's row is within it, and every term
   // is the squared distance of some wire pixel.
   const auto& value = near_distance_values();
   constexpr int kBound2 = kNearDistancePx * kNearDistancePx;
   out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  std::vector<int> best(static_cast<std::size_t>(w));
+  std::vector<float> best(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
-    std::fill(best.begin(), best.end(), kFar * kFar);
+    std::fill(best.begin(), best.end(), static_cast<float>(kFar * kFar));
     const int y0 = std::max(0, y - kNearDistancePx), y1 = std::min(h - 1, y + kNearDistancePx);
     for (int yy = y0; yy <= y1; ++yy) {
-      const int dy2 = (yy - y) * (yy - y);
-      const int* r = &row_sq[static_cast<std::size_t>(yy) * static_cast<std::size_t>(w)];
-      for (int x = 0; x < w; ++x) best[static_cast<std::size_t>(x)] = std::min(best[static_cast<std::size_t>(x)], dy2 + r[x]);
+      if (!row_has_wire[static_cast<std::size_t>(yy)]) continue;  // all "farther" there
+      const float dy2 = static_cast<float>((yy - y) * (yy - y));
+      const float* r = &row_sq[static_cast<std::size_t>(yy) * static_cast<std::size_t>(w)];
+      float* b = best.data();
+      for (int x = 0; x < w; ++x) b[x] = std::min(b[x], dy2 + r[x]);
     }
     float* o = &out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
     for (int x = 0; x < w; ++x) {
-      const int d2 = best[static_cast<std::size_t>(x)];
+      const int d2 = static_cast<int>(best[static_cast<std::size_t>(x)]);
       o[x] = d2 <= kBound2 ? value[static_cast<std::size_t>(d2)] : static_cast<float>(kNearDistancePx);
     }
   }
