@@ -630,10 +630,18 @@ std::vector<Vec2> curve_of(const RingSetup& s, const ExpectedStent& st) { return
 std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve, double reach_px) {
   const int r = static_cast<int>(std::ceil(reach_px));
   std::vector<int> out;
-  // Each pixel once: the discs around consecutive curve points overlap ~10 times over.
-  // (Per thread, all clear between calls.)
-  thread_local std::vector<char> seen;
-  if (seen.size() < map.wire.size()) seen.assign(map.wire.size(), 0);
+  if (curve.empty()) return out;
+  // Each pixel once: the discs around consecutive curve points overlap ~10 times over. The
+  // marks cover the curve's box only (a few kB: the callers' threads are short-lived, and a
+  // full-image buffer per thread would be faulted in anew each time).
+  double umin = curve[0].x(), umax = umin, vmin = curve[0].y(), vmax = vmin;
+  for (const Vec2& q : curve) {
+    umin = std::min(umin, q.x()); umax = std::max(umax, q.x());
+    vmin = std::min(vmin, q.y()); vmax = std::max(vmax, q.y());
+  }
+  const int bu0 = static_cast<int>(std::lround(umin)) - r, bv0 = static_cast<int>(std::lround(vmin)) - r;
+  const int bw = static_cast<int>(std::lround(umax)) + r - bu0 + 1, bh = static_cast<int>(std::lround(vmax)) + r - bv0 + 1;
+  std::vector<char> seen(static_cast<std::size_t>(bw) * static_cast<std::size_t>(bh), 0);
   for (std::size_t k = 0; k < curve.size(); ++k) {
     const Vec2 a = curve[k], b = curve[(k + 1) % curve.size()];
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
@@ -646,14 +654,14 @@ std::vector<int> near_pixels(const WireMap& map, const std::vector<Vec2>& curve,
           if (u < 0 || v < 0 || u >= map.width || v >= map.height) continue;
           if ((Vec2(u, v) - q).squaredNorm() > reach_px * reach_px) continue;
           const int g = u + map.width * v;
-          if (map.wire[static_cast<std::size_t>(g)] && !seen[static_cast<std::size_t>(g)]) {
-            seen[static_cast<std::size_t>(g)] = 1;
+          char& mark = seen[static_cast<std::size_t>(u - bu0) + static_cast<std::size_t>(bw) * static_cast<std::size_t>(v - bv0)];
+          if (map.wire[static_cast<std::size_t>(g)] && !mark) {
+            mark = 1;
             out.push_back(g);
           }
         }
     }
   }
-  for (int g : out) seen[static_cast<std::size_t>(g)] = 0;
   std::sort(out.begin(), out.end());
   return out;
 }
