@@ -680,6 +680,16 @@ struct NearSets {
       if (!curves[i].empty()) pixels[i] = near_pixels(map, curves[i], reach_px);
     });
   }
+  /// The same for `curves`, taking the sets of `before` (made from `before_curves`, same
+  /// reach) where a curve has not changed since.
+  NearSets(const WireMap& map, const std::vector<std::vector<Vec2>>& curves, double reach_px, const NearSets& before,
+           const std::vector<std::vector<Vec2>>& before_curves)
+      : pixels(curves.size()) {
+    for_each_index(curves.size(), [&](std::size_t i, std::size_t) {
+      if (i < before_curves.size() && curves[i] == before_curves[i]) pixels[i] = before.pixels[i];
+      else if (!curves[i].empty()) pixels[i] = near_pixels(map, curves[i], reach_px);
+    });
+  }
   template <class Use>
   void apply(std::vector<char>& mask, std::size_t except, Use&& use, char value) const {
     for (std::size_t j = 0; j < pixels.size(); ++j)
@@ -1267,7 +1277,9 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
 
   // Choose among each ring's local optima by both sides: its wire on the wire (chamfer, with
   // the others' wire taken away) and the free wire inside it that it leaves unexplained.
-  const NearSets refit_near(map, curves, near_px);
+  // (The near sets of the curves no refit moved are the first pass's.)
+  const NearSets refit_near(map, curves, near_px, first_near, first_curves);
+  const std::vector<std::vector<Vec2>> refit_curves = curves;
   for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
     const std::size_t i = order[k];
     RingSetup& s = setups[i];
@@ -1281,7 +1293,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   });
 
   if (scratch.size() < worker_count(n)) scratch.resize(worker_count(n), std::vector<char>(map.wire.size(), 0));
-  const NearSets final_near(map, curves, near_px);
+  const NearSets final_near(map, curves, near_px, refit_near, refit_curves);
   for_each_index(n, [&](std::size_t i, std::size_t worker) {
     RingFit& fit = fits[i];
     if (!fit.fitted) return;
