@@ -6,21 +6,22 @@
 
 namespace evar::imaging {
 
-// Read off OpenCV's exact transform of one zero pixel, once: the ring fit's distances were
-// that transform's values before near_distances replaced it, and stay the same floats.
-const std::array<float, kNearDistancePx * kNearDistancePx + 1>& near_distance_values() {
-  static const auto table = [] {
-    constexpr int kC = kNearDistancePx, kSize = 2 * kC + 3;
-    cv::Mat src(kSize, kSize, CV_8U, cv::Scalar(255)), dst;
-    src.at<unsigned char>(kC + 1, kC + 1) = 0;
-    cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    std::array<float, kNearDistancePx * kNearDistancePx + 1> t{};
-    for (std::size_t n = 0; n < t.size(); ++n) t[n] = std::sqrt(static_cast<float>(n));  // n not a sum of two squares: never looked up
-    for (int dy = -kC; dy <= kC; ++dy)
-      for (int dx = -kC; dx <= kC; ++dx)
-        if (dx * dx + dy * dy <= kC * kC) t[static_cast<std::size_t>(dx * dx + dy * dy)] = dst.at<float>(kC + 1 + dy, kC + 1 + dx);
-    return t;
-  }();
+// Read off OpenCV's exact transform of one zero pixel.
+std::vector<float> exact_distance_values(int max_n) {
+  const int c = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(max_n)))), size = 2 * c + 3;
+  cv::Mat src(size, size, CV_8U, cv::Scalar(255)), dst;
+  src.at<unsigned char>(c + 1, c + 1) = 0;
+  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<float> t(static_cast<std::size_t>(max_n) + 1);
+  for (std::size_t n = 0; n < t.size(); ++n) t[n] = std::sqrt(static_cast<float>(n));  // n not a sum of two squares: never looked up
+  for (int dy = -c; dy <= c; ++dy)
+    for (int dx = -c; dx <= c; ++dx)
+      if (dx * dx + dy * dy <= max_n) t[static_cast<std::size_t>(dx * dx + dy * dy)] = dst.at<float>(c + 1 + dy, c + 1 + dx);
+  return t;
+}
+
+const std::vector<float>& near_distance_values() {
+  static const std::vector<float> table = exact_distance_values(kNearDistancePx * kNearDistancePx);
   return table;
 }
 

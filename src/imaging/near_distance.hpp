@@ -6,7 +6,6 @@
 // DIST_MASK_PRECISE), whose values it reproduces bit for bit where they are <= the bound.
 
 #include <algorithm>
-#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -15,9 +14,13 @@ namespace evar::imaging {
 /// Distances above this (px) are stored as this.
 constexpr int kNearDistancePx = 12;
 
-/// The distance OpenCV's exact transform gives a pixel at squared distance n (integer,
-/// n <= kNearDistancePx²) from the nearest zero pixel: sqrt(n) as that transform rounds it.
-const std::array<float, kNearDistancePx * kNearDistancePx + 1>& near_distance_values();
+/// The distances OpenCV's exact transform (cv::DIST_MASK_PRECISE) gives a pixel at squared
+/// distance n from the nearest zero pixel, n = 0 … max_n integer: sqrt(n) as that transform
+/// rounds it (the ring fit's and the ring assignment's distances were that transform's).
+std::vector<float> exact_distance_values(int max_n);
+
+/// exact_distance_values up to kNearDistancePx², computed once.
+const std::vector<float>& near_distance_values();
 
 /// Distance (px) from every pixel of a w × h grid to the nearest pixel where `is_wire(x, y)`,
 /// exact where <= kNearDistancePx, kNearDistancePx beyond; written to `out` (row-major).

@@ -6,29 +6,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "imaging/near_distance.hpp"
+
 namespace evar::imaging {
-
-namespace {
-
-// OpenCV's exact transform's value (cv::DIST_MASK_PRECISE) at squared distance n <= max_n,
-// n integer: the distances this assignment took from that transform before it measured them
-// itself, the same floats. Built once per largest n asked for.
-const std::vector<float>& exact_distance_values(int max_n) {
-  thread_local std::vector<float> table;
-  if (static_cast<int>(table.size()) > max_n) return table;
-  const int c = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(max_n)))), size = 2 * c + 3;
-  cv::Mat src(size, size, CV_8U, cv::Scalar(255)), dst;
-  src.at<unsigned char>(c + 1, c + 1) = 0;
-  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  table.assign(static_cast<std::size_t>(max_n) + 1, 0.0f);
-  for (std::size_t n = 0; n < table.size(); ++n) table[n] = std::sqrt(static_cast<float>(n));  // not a sum of two squares: never read
-  for (int dy = -c; dy <= c; ++dy)
-    for (int dx = -c; dx <= c; ++dx)
-      if (dx * dx + dy * dy <= max_n) table[static_cast<std::size_t>(dx * dx + dy * dy)] = dst.at<float>(c + 1 + dy, c + 1 + dx);
-  return table;
-}
-
-}  // namespace
 
 std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vector<RingFit>& rings, double reach_px,
                                               double margin_px, const std::vector<double>& grow_px,
@@ -53,7 +33,7 @@ std::vector<std::vector<int>> assign_to_rings(const WireMap& map, const std::vec
   // second-nearest within the margin of the nearest — beyond both, any distance says no.
   constexpr int kSub = 4;
   const int kCapSub = kSub * pad, kCapSub2 = kCapSub * kCapSub;
-  const std::vector<float>& sub_distance = exact_distance_values(kCapSub2);
+  const std::vector<float> sub_distance = exact_distance_values(kCapSub2);  // the transform's floats, as before
   std::vector<std::vector<int>> curve_rows;
   for (std::size_t i = 0; i < n; ++i) {
     const RingFit& f = rings[i];

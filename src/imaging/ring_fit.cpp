@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -675,18 +673,13 @@ void mark_near(const WireMap& map, const std::vector<Vec2>& curve, double reach_
 // mask that sets (`value` 1) or clears (0) the other rings' ones selected by `use`.
 struct NearSets {
   std::vector<std::vector<int>> pixels;
-  NearSets(const WireMap& map, const std::vector<std::vector<Vec2>>& curves, double reach_px) : pixels(curves.size()) {
-    for_each_index(curves.size(), [&](std::size_t i, std::size_t) {
-      if (!curves[i].empty()) pixels[i] = near_pixels(map, curves[i], reach_px);
-    });
-  }
-  /// The same for `curves`, taking the sets of `before` (made from `before_curves`, same
-  /// reach) where a curve has not changed since.
-  NearSets(const WireMap& map, const std::vector<std::vector<Vec2>>& curves, double reach_px, const NearSets& before,
-           const std::vector<std::vector<Vec2>>& before_curves)
+  /// With `before` (made from `before_curves`, the same reach): its sets taken where a curve
+  /// has not changed since.
+  NearSets(const WireMap& map, const std::vector<std::vector<Vec2>>& curves, double reach_px,
+           const NearSets* before = nullptr, const std::vector<std::vector<Vec2>>* before_curves = nullptr)
       : pixels(curves.size()) {
     for_each_index(curves.size(), [&](std::size_t i, std::size_t) {
-      if (i < before_curves.size() && curves[i] == before_curves[i]) pixels[i] = before.pixels[i];
+      if (before && i < before_curves->size() && curves[i] == (*before_curves)[i]) pixels[i] = before->pixels[i];
       else if (!curves[i].empty()) pixels[i] = near_pixels(map, curves[i], reach_px);
     });
   }
@@ -779,8 +772,8 @@ struct ChainPlace {
 struct ScanProfile { std::vector<float> cost; std::vector<Vec2> lateral_px, on_line_px; };
 // Profiles already computed on one state of the wire (the caller clears it when the wire
 // taken away changes): the legs' lines are scanned for every assignment of legs to lines
-// (assign_leg_lines) and then once more for the leg's own fit, and the two legs' rings
-// share shapes — each (line, stent wire) profile is computed once.
+// (assign_leg_lines) and then once more for the first leg's own fit — each (line, stent
+// wire) profile is computed once.
 struct ScanProfiles {
   struct Entry { int path; double lateral_mm; const ExpectedStent* stent; ScanProfile profile; };
   std::vector<Entry> entries;
@@ -1278,7 +1271,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   // Choose among each ring's local optima by both sides: its wire on the wire (chamfer, with
   // the others' wire taken away) and the free wire inside it that it leaves unexplained.
   // (The near sets of the curves no refit moved are the first pass's.)
-  const NearSets refit_near(map, curves, near_px, first_near, first_curves);
+  const NearSets refit_near(map, curves, near_px, &first_near, &first_curves);
   const std::vector<std::vector<Vec2>> refit_curves = curves;
   for_each_index(order.size(), [&](std::size_t k, std::size_t worker) {
     const std::size_t i = order[k];
@@ -1293,7 +1286,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
   });
 
   if (scratch.size() < worker_count(n)) scratch.resize(worker_count(n), std::vector<char>(map.wire.size(), 0));
-  const NearSets final_near(map, curves, near_px, refit_near, refit_curves);
+  const NearSets final_near(map, curves, near_px, &refit_near, &refit_curves);
   for_each_index(n, [&](std::size_t i, std::size_t worker) {
     RingFit& fit = fits[i];
     if (!fit.fitted) return;
