@@ -104,6 +104,23 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
 }
 
+// Why a leg's ring's two measures (its rigid model's end widths `model_dp`, `model_dd` and
+// centre; its deformed model's) disagree beyond DetectionParams::leg_measure_agreement and
+// leg_center_agreement_px, or "" where they agree.
+std::string leg_measures_disagree(const StentRegion& r, const DetectionParams& params, double model_dp, double model_dd) {
+  if (r.deformed_curve_px.size() < 3)
+    return "its leg ring's model could not be deformed onto its wire, which a leg's ring is measured by";
+  const double dp = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
+               dd = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+  const double off = std::max(std::abs(dp / model_dp - 1.0), std::abs(dd / model_dd - 1.0));
+  const double moved_px = (r.deformed_center_px - r.center_px).norm();
+  if (off <= params.leg_measure_agreement && moved_px <= params.leg_center_agreement_px) return "";
+  return cat("its leg ring's rigid and deformed models disagree: d_p ", fixed(model_dp, 1), " / ", fixed(dp, 1),
+             " px, d_d ", fixed(model_dd, 1), " / ", fixed(dd, 1), " px, centres ", fixed(moved_px, 2),
+             " px apart (expected within ", fixed(100.0 * params.leg_measure_agreement, 0), " % and ",
+             fixed(params.leg_center_agreement_px, 2), " px)");
+}
+
 // Count-only markers: each goes to the observed stent whose hull holds it, or the nearest
 // within `reach_px` (markers sit on the graft, close to the hull).
 void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, std::vector<StentObservation>& obs,
@@ -221,6 +238,12 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // distal rings): their wire is nearest to it where their own fits are off.
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (under_other_branch[i]) grow[i] = 0.0;
+  // A leg's ring is observed where its leg's chain of fits vouches for its index and place
+  // and its model, fitting closely, gives its measures.
+  const std::vector<std::string> leg_doubt = vouch_leg_rings(map, ctx, params, near_px, fits, status, under_other_branch);
+  auto leg_observable = [&](std::size_t i) {
+    return fits[i].fitted && leg_doubt[i].empty() && fits_closely(fits[i], params, params.leg_max_ring_cost_px2);
+  };
   std::vector<std::vector<int>> ambiguous;
   const double reach_px = params.ring_reach_px + 0.5 * wire_px;
   std::vector<std::vector<int>> owned = assign_to_rings(map, fits, reach_px, params.ring_margin_px, grow, &ambiguous);
@@ -252,12 +275,22 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
                  fixed(f.center_px.y(), 1), ") px, ", owned[i].size(), " px (", ambiguous[i].size(), " ambiguous)",
                  f.reason.empty() ? "" : ": ", f.reason);
     if (!f.fitted) continue;
-    // Leg stents keep the separation's answer: in the trunk the legs' small rings cross each
-    // other and the main body's in projection, and a fit there can sit on the other leg's
-    // wire as well as on its own (measured on the bifurcated phantoms: fits at 0.1 px² on
-    // 98 % own wire 7 px off the truth) — the fit places them only to take their wire away
-    // from the main body's rings.
-    if (ctx.stents[i].branch != 0) continue;
+    // A leg's ring not vouched for is not observed: in the trunk the legs' small rings cross
+    // each other and the main body's in projection, and a fit there can sit on the other
+    // leg's wire as well as on its own (measured on the bifurcated phantoms: fits at 0.1 px²
+    // on 98 % own wire 7 px off the truth); the fit then only takes its wire away from the
+    // main body's rings. Nor is the separation's region for it passed off as the ring: it
+    // does not tell a leg's rings apart either (one shape, touching).
+    if (ctx.stents[i].branch != 0 && !leg_observable(i)) {
+      if (r.reason.empty())
+        r.reason = !leg_doubt[i].empty() ? leg_doubt[i]
+                   : !status[i].empty() ? status[i]
+                   : cat("its ring model does not fit closely enough for a leg's ring (", fixed(f.cost, 2), " px², ",
+                         fixed(100.0 * f.on_own_wire, 0), " % on its own wire; expected <= ",
+                         fixed(params.leg_max_ring_cost_px2, 2), " px² and >= ",
+                         fixed(100.0 * params.min_ring_on_wire_for_center, 0), " %)");
+      continue;
+    }
     r.beside_pixels.clear();
     r.pixels = owned[i];
     r.axis_prior_px = f.axis_px;
@@ -267,13 +300,19 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // The lumen where the ring was fitted, not where the separation had put it (its device
     // check's upper bound on the diameter).
     if (f.lumen_radius_mm > 0.0) r.lumen_radius_mm = f.lumen_radius_mm;
-    r.model_fits = measured_as_close(i);
+    // A leg's ring keeps the wire the assignment gives it (not cut to its model) and is
+    // measured by its model deformed onto that wire: a pressed leg ring's apices lie off the
+    // rigid model's oval (on the 114 bifurcated-family cases of seeds 1–38 with the limb sized
+    // to its iliac, of 207 leg rings so observed both diameters within 3 %: rigid model 180,
+    // cut hull 186, deformed 201).
+    r.leg_ring = ctx.stents[i].branch != 0;
+    r.model_fits = measured_as_close(i) && !r.leg_ring;
     r.model_curve_px = f.curve_px;
     r.reason = status[i];
     r.deformed_curve_px.clear();
     // A loose fit may not span its wire; then its model deformed onto the ring's own pixels
     // measures it (detect_stents decides which).
-    if (params.deform_loose_fits && r.reason.empty() && !r.model_fits) {
+    if ((params.deform_loose_fits || r.leg_ring) && r.reason.empty() && !r.model_fits) {
       std::vector<Vec2> wire;
       wire.reserve(owned[i].size());
       for (int g : owned[i]) wire.emplace_back(g % map.width, g / map.width);
@@ -282,6 +321,15 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
         r.deformed_curve_px = def.curve_px;
         r.deformed_center_px = def.centroid_px;
       }
+    }
+    // A leg's ring's wire, given to it for Stage 2, is the part near its deformed model: the
+    // wire the assignment gave it beyond that is its touching neighbours' (measured: 5–11 %
+    // of a leg ring's pixels another's without this cut).
+    if (r.leg_ring && r.deformed_curve_px.size() >= 3) {
+      const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, f.cost)));
+      std::erase_if(r.pixels, [&](int g) {
+        return distance_to_polyline(Vec2(g % map.width, g / map.width), r.deformed_curve_px, true) > close_px;
+      });
     }
   }
 }
@@ -425,7 +473,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px: ", r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
+                 fixed(model_dd, 2), " px: ", r.leg_ring ? "leg ring: deformed model, if it agrees" : r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
     auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, double dp, double dd, Measures how) {
@@ -441,7 +489,20 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       o.model_wire_px = curve;
       o.measured_by = how;
     };
-    if (has_model && (r.model_fits || spans || wider_than_unloaded))
+    if (r.leg_ring) {
+      // Two measures of a leg's ring: its rigid model and that model deformed onto its wire.
+      // Where they differ by more than the issue's own tolerance (or the deformation failed),
+      // one of them is off and neither is passed off as the ring.
+      const std::string doubt = leg_measures_disagree(r, params, model_dp, model_dd);
+      if (!doubt.empty()) {
+        o = StentObservation{};
+        o.stent_index = static_cast<int>(i);
+        o.reason = doubt;
+        continue;
+      }
+      measure_by(r.deformed_curve_px, r.deformed_center_px, end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
+                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt), Measures::deformed_model);
+    } else if (has_model && (r.model_fits || spans || wider_than_unloaded))
       measure_by(r.model_curve_px, r.center_px, model_dp, model_dd, Measures::model);
     else if (deformed)
       measure_by(r.deformed_curve_px, r.deformed_center_px, deformed_dp, deformed_dd, Measures::deformed_model);

@@ -140,6 +140,33 @@ struct DetectionParams {
   /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
   /// the sewn one on the phantoms; fits on the wrong struts were 1.1–1.4 mm off).
   double spacing_slack_mm = 0.75;
+  /// Legs' rings are observed only where their leg's chain of fits vouches for them
+  /// (ring_checks.hpp vouch_leg_rings) and their fit is close (max_ring_cost_px2; their
+  /// model gives their measures): the chain from the leg's end must hold at least this many
+  /// trusted fits ...
+  int leg_chain_min_rings = 3;
+  /// ... each this far (mm) at most from the device's spacing to the next: a ring off by a
+  /// whole index is a spacing (7.5–8.5 mm) off, or on the same wire as its neighbour ...
+  double leg_chain_slack_mm = 2.0;
+  /// ... none of them sewn within this (mm) of the other legs' rings along the branches (the
+  /// legs' proximal rings lie side by side in the aorta: there a fit may lie on the other
+  /// leg's wire, and the other leg's fits are not trusted to say where it is) ...
+  double leg_beside_slack_mm = 2.0;
+  /// ... and beyond the last fit at most this fraction (of the wire in that ring's own band)
+  /// of wire no fitted model explains (a chain fitted a ring short of the leg's end).
+  double leg_end_unexplained_max = 0.25;
+  /// ... and its own fit closer than a main ring's (max_ring_cost_px2): a leg's rings have
+  /// one shape and, pressed into an iliac, touch (oblique s26 ring 13, its limb 67 % wider
+  /// than its iliac: 0.20 px², 1.4 px off its truth, 7 % of its pixels its neighbours').
+  double leg_max_ring_cost_px2 = 0.15;
+  /// A leg's ring so vouched for is measured by its model deformed onto its wire, and
+  /// observed only where that and its rigid model agree: both diameters within this fraction
+  /// (the issue's own 3 %) ...
+  double leg_measure_agreement = 0.03;
+  /// ... and the two centres within this (px). On the 114 bifurcated-family cases of seeds
+  /// 1–38 (limb sized to its iliac) 128 of 155 vouched leg rings agree, every one within
+  /// 3 % and 2 px of its truth; of the 27 that do not, 5 were > 3 % off.
+  double leg_center_agreement_px = 0.5;
   /// A ring refused for its fit (off its wire, off its place, beside its line) whose
   /// neighbours on its branch are trusted is fitted anew where their fits and the device's
   /// spacing put it, held within 0.2 × its height of that place, and observed if that fit

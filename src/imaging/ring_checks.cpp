@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "imaging/measure.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -480,6 +481,112 @@ std::vector<char> trust_overlapping_close_fits(const DetectionContext& ctx, cons
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (!status[i].empty()) taken[i] = 0;
   return taken;
+}
+
+namespace {
+
+// Of the wire map's pixels in the band a ring's height past the distal apices of `f`'s
+// model (as wide as the model), how many lie farther than `near_px` from every fitted
+// model, against the wire pixels of the ring's own band (same width).
+std::pair<int, int> wire_beyond_last_ring(const WireMap& map, const RingFit& f, const std::vector<RingFit>& fits,
+                                          double near_px) {
+  const Vec2 a = f.axis_px, n(-a.y(), a.x());
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0, w = 0.0;
+  for (const Vec2& q : f.curve_px) {
+    const Vec2 d = q - f.center_px;
+    t0 = std::min(t0, d.dot(a));
+    t1 = std::max(t1, d.dot(a));
+    w = std::max(w, std::abs(d.dot(n)));
+  }
+  const double gap = 1.0 + near_px, beyond = t1 + gap + (t1 - t0);
+  Eigen::AlignedBox2d box;
+  for (const double t : {t0, beyond})
+    for (const double s : {-w, w}) box.extend(f.center_px + t * a + s * n);
+  int own = 0, unexplained = 0;
+  const int u0 = std::max(map.roi_u0, static_cast<int>(std::floor(box.min().x()))),
+            u1 = std::min(map.roi_u0 + map.roi_width - 1, static_cast<int>(std::ceil(box.max().x())));
+  const int v0 = std::max(map.roi_v0, static_cast<int>(std::floor(box.min().y()))),
+            v1 = std::min(map.roi_v0 + map.roi_height - 1, static_cast<int>(std::ceil(box.max().y())));
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      if (!map.wire[static_cast<std::size_t>(u) + static_cast<std::size_t>(map.width) * static_cast<std::size_t>(v)]) continue;
+      const Vec2 p(u, v), d = p - f.center_px;
+      const double t = d.dot(a);
+      if (std::abs(d.dot(n)) > w || t < t0 || t > beyond) continue;
+      if (t <= t1) { ++own; continue; }
+      if (t < t1 + gap) continue;
+      bool explained = false;
+      for (const RingFit& g : fits)
+        if (g.fitted && !g.curve_px.empty() && distance_to_polyline(p, g.curve_px, true) <= near_px) { explained = true; break; }
+      if (!explained) ++unexplained;
+    }
+  return {unexplained, own};
+}
+
+}  // namespace
+
+std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                                         double near_px, const std::vector<RingFit>& fits,
+                                         const std::vector<std::string>& status,
+                                         const std::vector<char>& under_other_branch) {
+  std::vector<std::string> why(fits.size());
+  for (std::size_t bi = 1; bi < ctx.branches.size(); ++bi) {
+    const BranchContext& b = ctx.branches[bi];
+    if (b.stents.empty()) continue;
+    // Where the device puts the other legs' rings along their branches (their proximal
+    // ends start together): this leg's rings beside them lie side by side with them in the
+    // aorta, where the fits of either leg's rings may lie on the other's wire.
+    double others_end_mm = -std::numeric_limits<double>::infinity();
+    for (std::size_t bj = 1; bj < ctx.branches.size(); ++bj)
+      if (bj != bi)
+        for (const int s : ctx.branches[bj].stents)
+          others_end_mm = std::max(others_end_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(s)]) +
+                                                      0.5 * ctx.stents[static_cast<std::size_t>(s)].height_mm);
+    // The run from the leg's last ring, and what ended it.
+    std::vector<std::size_t> run;
+    std::string ended;
+    for (std::size_t k = b.stents.size(); k-- > 0;) {
+      const std::size_t i = static_cast<std::size_t>(b.stents[k]);
+      const double start_mm = branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm;
+      if (start_mm < others_end_mm + params.leg_beside_slack_mm) {
+        ended = cat("stent ", i, " is sewn beside the other legs' rings (from ", fixed(start_mm, 1),
+                    " mm along its leg; theirs reach ", fixed(others_end_mm, 1), " mm)");
+        break;
+      }
+      if (!fits[i].fitted) { ended = cat("stent ", i, " has no ring fit"); break; }
+      if (under_other_branch[i]) { ended = cat("the other branches' rings lie over stent ", i, " in projection"); break; }
+      if (!status[i].empty()) { ended = cat("stent ", i, "'s fit is not trusted"); break; }
+      if (!run.empty()) {
+        const std::size_t j = run.back();
+        const double sewn = branch_position_mm(ctx.stents[j]) - branch_position_mm(ctx.stents[i]);
+        const double found = (fits[j].center_mm - fits[i].center_mm).norm();
+        if (std::abs(found - sewn) > params.leg_chain_slack_mm) {
+          ended = cat("stents ", i, " and ", j, " are fitted ", fixed(found, 1), " mm apart, sewn ", fixed(sewn, 1), " mm");
+          break;
+        }
+      }
+      run.push_back(i);
+    }
+    std::string refused;
+    if (run.size() < static_cast<std::size_t>(params.leg_chain_min_rings))
+      refused = cat("its leg's chain of trusted ring fits from the leg's end holds ", run.size(), " ring(s), expected >= ",
+                    params.leg_chain_min_rings, " (", ended, ")");
+    else {
+      const auto [unexplained, own] = wire_beyond_last_ring(map, fits[run.front()], fits, near_px);
+      if (unexplained > params.leg_end_unexplained_max * own)
+        refused = cat("beyond its leg's last ring fit lie ", unexplained, " wire pixels no ring model explains (",
+                      own, " in that ring's own band): its leg's fits may be a ring short of the leg's end");
+    }
+    for (const int s : b.stents) {
+      const std::size_t i = static_cast<std::size_t>(s);
+      const bool in_run = std::find(run.begin(), run.end(), i) != run.end();
+      if (!refused.empty())
+        why[i] = refused;
+      else if (!in_run)
+        why[i] = cat("it is not in its leg's chain of trusted ring fits from the leg's end (", ended, ")");
+    }
+  }
+  return why;
 }
 
 }  // namespace evar::imaging

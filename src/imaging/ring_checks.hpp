@@ -125,4 +125,21 @@ int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const Dete
 std::vector<char> trust_overlapping_close_fits(const DetectionContext& ctx, const DetectionParams& params,
                                                const std::vector<RingFit>& fits, std::vector<std::string>& status);
 
+/// Which legs' rings (branches after the first) their leg's chain of fits vouches for: the
+/// leg's rings have one shape, so a fit tells neither which ring of the leg it lies on nor,
+/// alone, whether it slid onto a neighbour's struts (docs/imaging.md, "Legs"). Counted from
+/// the leg's distal end — a leg's last ring is the only one with no ring of its own beyond
+/// it — the chain is the run of its rings that are fitted and trusted (`status` empty), no
+/// other branch's ring over them (`under_other_branch`: the trunk, where the two legs lie
+/// side by side), each at the device's spacing from the next within
+/// DetectionParams::leg_chain_slack_mm. It vouches for its rings when it holds at least
+/// leg_chain_min_rings of them and no more than leg_end_unexplained_max of the wire beyond
+/// the last fit (a ring's height past its distal apices, as wide as it) lies away from every
+/// fitted model: a chain fitted a ring short of the leg's end leaves the last ring's wire
+/// there. Returns, per stent, "" where vouched (main-branch stents too) or why not.
+std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
+                                         double near_px, const std::vector<RingFit>& fits,
+                                         const std::vector<std::string>& status,
+                                         const std::vector<char>& under_other_branch);
+
 }  // namespace evar::imaging

@@ -41,6 +41,9 @@ struct StentRegion {
   /// where not deformed.
   std::vector<Vec2> deformed_curve_px;
   Vec2 deformed_center_px = Vec2::Zero();
+  /// A leg's ring observed by its ring fit (detection.cpp): measured by its deformed model,
+  /// and only where that agrees with the rigid one (DetectionParams::leg_measure_agreement).
+  bool leg_ring = false;
   double s_low_mm = 0.0;     ///< its interval along the line (boundaries to neighbours)
   double s_high_mm = 0.0;
   Vec2 axis_prior_px = Vec2::UnitY();  ///< projected centerline direction over the stent

@@ -858,3 +858,40 @@ INSTANTIATE_TEST_SUITE_P(PhantomCases, PhantomCaseDetection, ::testing::ValuesIn
                          test::PhantomCaseName());
 
 }  // namespace
+
+// The legs' rings have one shape and touch, so a leg ring's fit tells neither which ring of
+// its leg it lies on nor whether it slid onto its neighbour's struts. Bifurcated-20 seed 1's
+// ring 13 lies in the iliac, past the contralateral gate, its leg's fits from the leg's end
+// at the device's spacing (ring_checks.hpp vouch_leg_rings): observed and measured by its
+// model deformed onto its wire, within the 1 px and 3 % (measured 0.85 px, 1.7 %).
+// The rings sewn beside the gate (7–11) and the gate's own (16–19) are not observed.
+TEST(PhantomCaseLegs, ALegsRingItsChainVouchesForIsObservedAndTheTrunksAreNot) {
+  const DetectedCase c(test::PhantomCaseId{"bifurcated-20", 1});
+  ASSERT_TRUE(c.obs[13].observed) << c.obs[13].reason;
+  EXPECT_EQ(c.obs[13].measured_by, imaging::Measures::deformed_model);
+  expect_observed_at_truth(c, 13);
+  for (const std::size_t i : {7, 8, 9, 10, 11, 16, 17, 18, 19}) {
+    EXPECT_FALSE(c.obs[i].observed) << i;
+    EXPECT_FALSE(c.obs[i].reason.empty()) << i;
+  }
+}
+
+// Bifurcated-20 seed 18's ring 12, vouched for by its chain, fits closely (0.12 px², 100 % on
+// its own wire) but 4.4 px off its truth; its model deformed onto its wire and the rigid one
+// disagree (d_p 43.5 against 42.2 px: DetectionParams::leg_measure_agreement): it is
+// refused, where without that check it was observed off.
+TEST(PhantomCaseLegs, ALegsRingWhoseRigidAndDeformedMeasuresDisagreeIsNotObserved) {
+  const test::PhantomCaseId id{"bifurcated-20", 18};
+  imaging::DetectionParams unchecked;
+  unchecked.leg_measure_agreement = unchecked.leg_center_agreement_px = std::numeric_limits<double>::infinity();
+  const DetectedCase before(id, {}, unchecked), after(id);
+  const std::size_t i = 12;
+  ASSERT_TRUE(before.obs[i].observed) << before.obs[i].reason;
+  const test::ProjectedStentTruth t = before.truth_px(i);
+  const double off_px = (before.obs[i].barycenter_px - t.barycenter_px).norm();
+  const double off_rel = std::max(std::abs(before.obs[i].proximal_diameter_px / t.proximal_px - 1.0),
+                                  std::abs(before.obs[i].distal_diameter_px / t.distal_px - 1.0));
+  EXPECT_TRUE(off_px > 1.0 || off_rel > 0.03) << "it met the issue's figures unchecked: " << off_px << " px, " << off_rel;
+  EXPECT_FALSE(after.obs[i].observed);
+  EXPECT_NE(after.obs[i].reason.find("rigid and deformed models disagree"), std::string::npos) << after.obs[i].reason;
+}
