@@ -70,6 +70,27 @@ TEST(PhantomConfig, ParamsFilePatchesThePreset) {
   EXPECT_DOUBLE_EQ(c.anatomy.bifurcation_angle_deg, base.anatomy.bifurcation_angle_deg);
 }
 
+// data/phantom/patches/limb-sized-iliac.json: the bifurcated presets' ipsilateral limb ends in a
+// 20 mm ring, which the device's sizing (10–25 % oversizing) puts in a 15–18 mm iliac, not
+// the presets' 11–13 mm (67 % oversized). Only those two draws change.
+TEST(PhantomConfig, TheLimbSizedIliacPatchDrawsAnIliacTheLimbFits) {
+  const std::string patch = std::string(EVAR_DATA_DIR) + "/phantom/patches/limb-sized-iliac.json";
+  for (const char* name : {"bifurcated-20", "oblique", "low-dose"})
+    for (const int seed : {1, 2, 3, 4}) {
+      const PhantomConfig base = load_config(preset(name), "", seed), c = load_config(preset(name), patch, seed);
+      EXPECT_NO_THROW(validate(c.anatomy, name));
+      EXPECT_GE(c.anatomy.right_iliac_diameter_mm, 15.0);
+      EXPECT_LE(c.anatomy.right_iliac_diameter_mm, 18.0);
+      const double oversize = 20.0 / c.anatomy.right_iliac_diameter_mm - 1.0;
+      EXPECT_GE(oversize, 0.10) << name << " seed " << seed;
+      EXPECT_LE(oversize, 0.34) << name << " seed " << seed;
+      EXPECT_GE(c.anatomy.distal_aorta_diameter_mm, c.anatomy.right_iliac_diameter_mm);
+      EXPECT_DOUBLE_EQ(c.anatomy.left_iliac_diameter_mm, base.anatomy.left_iliac_diameter_mm);
+      EXPECT_DOUBLE_EQ(c.anatomy.neck_diameter_mm, base.anatomy.neck_diameter_mm);
+      EXPECT_DOUBLE_EQ(c.view.carm.primary_angle_deg, base.view.carm.primary_angle_deg);
+    }
+}
+
 TEST(PhantomConfig, ResolvedRecipeReloadsToTheSameCase) {
   const PhantomConfig a = load_config(preset("oblique"), "", 9);
   const std::string file = temp_json("resolved", config_to_json(a));
