@@ -441,7 +441,15 @@ int refit_by_markers(const WireMap& map, const DetectionContext& ctx, const Dete
                fixed(reach_px, 1), " px); refitted where they put it: ", fixed(refit.cost, 2), " px², ",
                fixed(100.0 * refit.on_own_wire, 0), " % on its own wire, markers ", fixed(refit_off.norm(), 1),
                " px off, centre (", fixed(refit.center_px.x(), 1), " ", fixed(refit.center_px.y(), 1), ")", ok ? ": taken" : "");
-    if (!ok) continue;
+    if (!ok) {
+      // A loose fit its markers contradict, where a refit at their place does not hold
+      // either, is not passed off as the ring (bifurcated-20 s3 with the limb-sized iliac:
+      // ring 0 at 0.32 px², 6.7 px off its markers and 7 px off its truth, measured 8 % wide).
+      if (!fits_closely(f, params) && status[i].empty())
+        status[i] = cat("its ", matched, " markers lie ", fixed(off.norm(), 1), " px off its loose fit (", fixed(f.cost, 2),
+                        " px²; expected within ", fixed(0.5 * reach_px, 1), " px), and refitted where they put it, it does not fit closely");
+      continue;
+    }
     fits[i] = std::move(refit);
     status[i].clear();
     ++taken;
