@@ -159,7 +159,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   const double ppm = typical_px_per_mm(ctx);
   const double wire_px = ctx.wire_diameter_mm * ppm;
   const double near_px = 1.0 + 0.5 * wire_px;
-  std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm, params.coned_fits);
+  std::vector<RingFit> fits = fit_rings(map, ctx, regions, near_px, marker_blobs, params.marker_anchor_mm, params.coned_fits,
+                                     params.place_by_markers_alone);
   if (std::none_of(fits.begin(), fits.end(), [](const RingFit& f) { return f.fitted; })) return;  // no model: step 8 stands
   std::vector<std::string> status(fits.size());
   for (std::size_t i = 0; i < fits.size(); ++i)
@@ -282,8 +283,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // main body's rings. Nor is the separation's region for it passed off as the ring: it
     // does not tell a leg's rings apart either (one shape, touching).
     if (ctx.stents[i].branch != 0 && !leg_observable(i)) {
-      if (r.reason.empty())
-        r.reason = !leg_doubt[i].empty() ? leg_doubt[i]
+      // The ring fit's reason: step 8's region is not what decides a leg stent.
+      r.reason = !leg_doubt[i].empty() ? leg_doubt[i]
                    : !status[i].empty() ? status[i]
                    : cat("its ring model does not fit closely enough for a leg's ring (", fixed(f.cost, 2), " px², ",
                          fixed(100.0 * f.on_own_wire, 0), " % on its own wire; expected <= ",

@@ -216,6 +216,14 @@ struct DetectionParams {
   /// the 145 phantom cases of seeds 1–29 it is taken once, oblique s27 ring 0 (15.6 -> 0.2 px
   /// off its truth; ring 1 then 22.8 -> 0.2 px), and tried nowhere else.
   bool refit_by_markers = true;
+  /// Where no place along its line that the wire offers a chain has the chain's markers on
+  /// blobs, every place along the line is tried for the markers alone, and one with at least
+  /// half of them on blobs and 2 more than anywhere more than half a spacing from it places
+  /// the chain (ring_fit.cpp place_by_markers_alone). On the 240 phantom cases it is taken on
+  /// oblique s27 only (ring 0 and 1 then fitted where they are, its worst misassigned wire
+  /// 3.7 -> 0.3 %); with the limb sized to its iliac on oblique s3 too (the wire's best place
+  /// 88 mm off, over the limb's wire: 0 -> 4 main rings observed) and s27.
+  bool place_by_markers_alone = true;
   /// Last, a main ring still refused only for too little of its model on its own wire is
   /// trusted where its fit is very close — at most overlap_close_fit_cost_px2, below the
   /// 0.13 px² of the cheapest fit found off its ring (max_ring_cost_px2) — with at least

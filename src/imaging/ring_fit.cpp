@@ -1037,8 +1037,50 @@ std::vector<Vec2> starts_moved_along(const DetectionContext& ctx, const std::vec
 // the ring's 4 markers on a blob there and 4 of 4 moved 1 mm. The chosen place's starts are
 // then moved so, unless it is the wire's best (where the markers agree, the wire holds it).
 constexpr double kMarkerSlideFraction = 0.3;
+
+// Where no place the wire offers has its markers on blobs: every place along the line
+// (1 mm steps, the wire's best place's starts moved there) is tried for its markers alone,
+// and the one whose predicted markers have blobs — at least half of them and 2 more than at
+// any place more than half a spacing from it — is added to `places` (margin unknown: +∞)
+// and its index returned; else −1. The wire can prefer a wrong place by more than
+// kMarkersComparePx2 (oblique s3 with the limb-sized iliac: the main body's chain best at
+// 126–137 mm, over the limb's wire, its 4 markers on blobs at 48 mm only).
+int place_by_markers_alone(const DetectionContext& ctx, const BranchContext& branch, int path_index,
+                           std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm,
+                           double spacing_mm) {
+  if (places.empty() || !std::isfinite(spacing_mm)) return -1;
+  const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
+  if (path.arc_mm.empty()) return -1;
+  const ChainPlace& from = places.front();
+  const double extent_mm = branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents.back())]) -
+                           branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents.front())]);
+  std::vector<std::pair<double, int>> support;  // (place, markers on blobs)
+  int expected = 0;
+  for (double place = path.arc_mm.front(); place + extent_mm <= path.arc_mm.back(); place += 1.0) {
+    const std::vector<Vec2> moved = starts_moved_along(ctx, branch.stents, path_index, from.place_mm, from.starts, place - from.place_mm);
+    support.emplace_back(place, marker_support(ctx, branch.stents, path_index, moved, blobs, match_mm, &expected));
+  }
+  if (support.empty() || expected < 2) return -1;
+  const auto best = std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  int second = 0;
+  for (const auto& [place, sup] : support)
+    if (std::abs(place - best->first) > 0.5 * spacing_mm) second = std::max(second, sup);
+  log::debug("ring fit: branch ", branch.id, ": no place the wire offers has its markers; by its markers alone at ",
+             fixed(best->first, 1), " mm: ", best->second, " of ", expected, " on blobs (elsewhere at most ", second, ")");
+  if (!(best->second >= std::max(2, (expected + 1) / 2) && best->second >= second + 2)) return -1;
+  ChainPlace c;
+  c.place_mm = best->first;
+  c.margin = std::numeric_limits<double>::infinity();
+  c.starts = starts_moved_along(ctx, branch.stents, path_index, from.place_mm, from.starts, c.place_mm - from.place_mm);
+  c.starts_on_line = starts_moved_along(ctx, branch.stents, path_index, from.place_mm, from.starts_on_line, c.place_mm - from.place_mm);
+  places.push_back(std::move(c));
+  log::debug("ring fit: branch ", branch.id, " placed by its markers alone");
+  return static_cast<int>(places.size()) - 1;
+}
+
 int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, int path_index,
-                     std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm) {
+                     std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm,
+                     bool markers_alone) {
   double spacing_mm = std::numeric_limits<double>::infinity();
   for (std::size_t k = 1; k < branch.stents.size(); ++k)
     spacing_mm = std::min(spacing_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(branch.stents[k])]) -
@@ -1078,7 +1120,7 @@ int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, i
     }
     if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) {
       if (steps == 0 && slide_steps > 0 && expected >= 2) continue;
-      return -1;
+      return markers_alone ? place_by_markers_alone(ctx, branch, path_index, places, blobs, match_mm, spacing_mm) : -1;
     }
     log::debug("ring fit: branch ", branch.id, " placed by its markers (", best, " of ", expected, ")");
     // Moved only where the markers overrule the wire's best place: where they agree, the wire
@@ -1143,7 +1185,7 @@ void report_fit(const DetectionContext& ctx, std::size_t i, const RingSetup& s, 
 
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, const std::vector<StentRegion>& start,
                                double near_px, const std::vector<Vec2>& marker_blobs, double marker_match_mm,
-                               bool coned_fits) {
+                               bool coned_fits, bool markers_alone) {
   const std::size_t n = ctx.stents.size();
   require(start.size() == n, "fit_rings: expected one separation start per stent (", n, "), found ", start.size());
   std::vector<RingFit> fits(n);
@@ -1196,7 +1238,7 @@ std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx, 
       if (!marker_blobs.empty()) {
         // Ambiguous: the markers settle the place. Not: they may still overrule the wire's
         // choice where it holds it only narrowly.
-        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm);
+        const int q = place_by_markers(ctx, ctx.branches[b], path_index, places, marker_blobs, marker_match_mm, markers_alone);
         if (q > 0 && ambiguity >= kAmbiguousPx2)
           log::debug("ring fit: branch ", ctx.branches[b].id, " moved by its markers from the wire's best place");
         if (q >= 0) {

@@ -79,7 +79,7 @@ struct RingFit {
 std::vector<RingFit> fit_rings(const WireMap& map, const DetectionContext& ctx,
                                const std::vector<StentRegion>& start, double near_px,
                                const std::vector<Vec2>& marker_blobs = {}, double marker_match_mm = 2.5,
-                               bool coned_fits = true);
+                               bool coned_fits = true, bool markers_alone = true);
 
 /// Stent i fitted anew from the 3D point `center_mm` (where its trusted neighbours' fits and
 /// the device's spacing put it), beside centerline line `path_index`, held within `hold` ×

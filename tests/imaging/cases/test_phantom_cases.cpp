@@ -697,7 +697,8 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
 // markers (next test), which now puts both rings where they are.
 TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNotObserved) {
   const test::PhantomCaseId id{"oblique", 27};
-  const DetectedCase dc = detected_without(id, {&imaging::DetectionParams::refit_by_markers});
+  const DetectedCase dc =
+      detected_without(id, {&imaging::DetectionParams::refit_by_markers, &imaging::DetectionParams::place_by_markers_alone});
   EXPECT_FALSE(dc.obs[0].observed);
   EXPECT_NE(dc.obs[0].reason.find("its markers lie"), std::string::npos) << dc.obs[0].reason;
   EXPECT_FALSE(dc.obs[1].observed);
@@ -894,4 +895,17 @@ TEST(PhantomCaseLegs, ALegsRingWhoseRigidAndDeformedMeasuresDisagreeIsNotObserve
   EXPECT_TRUE(off_px > 1.0 || off_rel > 0.03) << "it met the issue's figures unchecked: " << off_px << " px, " << off_rel;
   EXPECT_FALSE(after.obs[i].observed);
   EXPECT_NE(after.obs[i].reason.find("rigid and deformed models disagree"), std::string::npos) << after.obs[i].reason;
+}
+
+// Oblique seed 27 again: no place the wire offers its main body's chain has ring 0's markers
+// on blobs; tried along the whole line for its markers alone, the chain is placed where all
+// 4 are (DetectionParams::place_by_markers_alone), and rings 0 and 1 are fitted there from
+// the start — observed within the figures even without the refit by the markers.
+TEST(PhantomCasePlace, AChainNoWirePlaceHoldsIsPlacedByItsMarkersAlone) {
+  const test::PhantomCaseId id{"oblique", 27};
+  const DetectedCase alone = detected_without(id, {&imaging::DetectionParams::refit_by_markers});
+  for (const std::size_t i : {0, 1}) {
+    SCOPED_TRACE(i);
+    expect_observed_at_truth(alone, i);
+  }
 }
