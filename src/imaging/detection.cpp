@@ -12,6 +12,7 @@
 #include "imaging/line_filter.hpp"
 #include "imaging/markers.hpp"
 #include "imaging/measure.hpp"
+#include "imaging/parallel.hpp"
 #include "imaging/ring_assign.hpp"
 #include "imaging/ring_checks.hpp"
 #include "imaging/ring_deform.hpp"
@@ -266,6 +267,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
     });
   }
+  std::vector<std::size_t> to_deform;
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const RingFit& f = fits[i];
     StentRegion& r = regions[i];
@@ -312,22 +314,28 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.reason = status[i];
     r.deformed_curve_px.clear();
     // A loose fit may not span its wire; then its model deformed onto the ring's own pixels
-    // measures it (detect_stents decides which).
-    if ((params.deform_loose_fits || r.leg_ring) && r.reason.empty() && !r.model_fits) {
-      std::vector<Vec2> wire;
-      wire.reserve(owned[i].size());
-      for (int g : owned[i]) wire.emplace_back(g % map.width, g / map.width);
-      const DeformedRing def = deform_ring(f, ctx.projection, wire);
-      if (def.deformed) {
-        r.deformed_curve_px = def.curve_px;
-        r.deformed_center_px = def.centroid_px;
-      }
-    }
+    // measures it (detect_stents decides which). Deformed below, ring by ring in parallel.
+    if ((params.deform_loose_fits || r.leg_ring) && r.reason.empty() && !r.model_fits) to_deform.push_back(i);
+  }
+  std::vector<DeformedRing> deformed(to_deform.size());
+  for_each_index(to_deform.size(), [&](std::size_t k, std::size_t) {
+    const std::size_t i = to_deform[k];
+    std::vector<Vec2> wire;
+    wire.reserve(owned[i].size());
+    for (int g : owned[i]) wire.emplace_back(g % map.width, g / map.width);
+    deformed[k] = deform_ring(fits[i], ctx.projection, wire);
+  });
+  for (std::size_t k = 0; k < to_deform.size(); ++k) {
+    const std::size_t i = to_deform[k];
+    StentRegion& r = regions[i];
+    if (!deformed[k].deformed) continue;
+    r.deformed_curve_px = deformed[k].curve_px;
+    r.deformed_center_px = deformed[k].centroid_px;
     // A leg's ring's wire, given to it for Stage 2, is the part near its deformed model: the
     // wire the assignment gave it beyond that is its touching neighbours' (measured: 5–11 %
     // of a leg ring's pixels another's without this cut).
-    if (r.leg_ring && r.deformed_curve_px.size() >= 3) {
-      const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, f.cost)));
+    if (r.leg_ring) {
+      const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
       std::erase_if(r.pixels, [&](int g) {
         return distance_to_polyline(Vec2(g % map.width, g / map.width), r.deformed_curve_px, true) > close_px;
       });
