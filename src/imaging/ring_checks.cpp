@@ -588,7 +588,18 @@ std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionCont
     for (const int s : b.stents) {
       const std::size_t i = static_cast<std::size_t>(s);
       const bool in_run = std::find(run.begin(), run.end(), i) != run.end();
-      if (!refused.empty())
+      const double start_mm = branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm;
+      // Its own reason first, then its chain's.
+      if (start_mm < others_end_mm + params.leg_beside_slack_mm)
+        why[i] = cat("it is sewn beside the other legs' rings (from ", fixed(start_mm, 1), " mm along its leg; theirs reach ",
+                     fixed(others_end_mm, 1), " mm), where either leg's ring fits may lie on the other's wire");
+      else if (!fits[i].fitted)
+        why[i] = fits[i].reason.empty() ? std::string("it has no ring fit") : fits[i].reason;
+      else if (under_other_branch[i])
+        why[i] = "the other branches' rings lie over it in projection";
+      else if (!status[i].empty())
+        why[i] = status[i];
+      else if (!refused.empty())
         why[i] = refused;
       else if (!in_run)
         why[i] = cat("it is not in its leg's chain of trusted ring fits from the leg's end (", ended, ")");

@@ -107,7 +107,8 @@ TEST(LegChain, AnUntrustedFitEndsTheChain) {
   LegScene s = make_scene();
   s.status[6] = "its ring model does not fit the wire";
   const std::vector<std::string> why = vouch(s);
-  for (int i = 4; i <= 7; ++i) EXPECT_NE(why[static_cast<std::size_t>(i)].find("stent 6's fit is not trusted"), std::string::npos) << i;
+  EXPECT_EQ(why[6], s.status[6]) << "its own reason first";
+  for (const int i : {4, 5, 7}) EXPECT_NE(why[static_cast<std::size_t>(i)].find("stent 6's fit is not trusted"), std::string::npos) << i << ": " << why[static_cast<std::size_t>(i)];
 }
 
 TEST(LegChain, WireBeyondTheLastFitNoModelExplainsRefusesTheLeg) {
