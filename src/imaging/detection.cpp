@@ -306,8 +306,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // A leg's ring keeps the wire the assignment gives it (not cut to its model) and is
     // measured by its model deformed onto that wire: a pressed leg ring's apices lie off the
     // rigid model's oval (on the 114 bifurcated-family cases of seeds 1–38 with the limb sized
-    // to its iliac, of 207 leg rings so observed both diameters within 3 %: rigid model 180,
-    // cut hull 186, deformed 201).
+    // to its iliac, of the 207 close leg fits the chain alone vouched for, both diameters
+    // within 3 % by the rigid model: 180, by the cut hull: 186, by the deformed model: 201).
     r.leg_ring = ctx.stents[i].branch != 0;
     r.model_fits = measured_as_close(i) && !r.leg_ring;
     r.model_curve_px = f.curve_px;
