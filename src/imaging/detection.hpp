@@ -164,8 +164,9 @@ struct DetectionParams {
   /// (the issue's own 3 %) ...
   double leg_measure_agreement = 0.03;
   /// ... and the two centres within this (px). On the 114 bifurcated-family cases of seeds
-  /// 1–38 (limb sized to its iliac) 128 of 155 vouched leg rings agree, every one within
-  /// 3 % and 2 px of its truth; of the 27 that do not, 5 were > 3 % off.
+  /// 1–38 (limb sized to its iliac; measured with the leg's cost bound at 0.2 px²) 128 of 155
+  /// vouched leg rings agree, every one within 3 % and 2 px of its truth; of the 27 that do
+  /// not, 5 were > 3 % off.
   double leg_center_agreement_px = 0.5;
   /// A ring refused for its fit (off its wire, off its place, beside its line) whose
   /// neighbours on its branch are trusted is fitted anew where their fits and the device's
