@@ -51,16 +51,30 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # neck; oblique:16, bifurcated-20:36: loose rings where the lumen changes across them;
 # low-dose:35: a deformed model pulled onto a vertebra's edge, wider than the unloaded ring;
 # low-dose:44: two opposite markers of an edge-on ring predicted within a marker's diameter).
+# An entry preset:seed:patch is drawn with data/phantom/patches/<patch>.json over the preset
+# (`--params`) into <preset>-s<seed>-<patch> (limb-sized-iliac: oblique:4, the limb's iliac
+# rings observed through their chain; bifurcated-20:3, a loose ring its markers contradict;
+# oblique:3, a chain placed by its markers alone).
 set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
     fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31 oblique:14 tube:20 oblique:16
-    bifurcated-20:36 low-dose:35 low-dose:44)
+    bifurcated-20:36 low-dose:35 low-dose:44 oblique:4:limb-sized-iliac bifurcated-20:3:limb-sized-iliac
+    oblique:3:limb-sized-iliac)
 
+# evar_add_phantom_case(preset seed [patch])
 function(evar_add_phantom_case preset seed)
-  add_test(NAME phantom_case.${preset}.s${seed}
-    COMMAND $<TARGET_FILE:evardeploy> phantom --preset ${preset} --seed ${seed}
-            -o ${EVAR_PHANTOM_CASES_DIR}/${preset}-s${seed}
+  set(_dir ${preset}-s${seed})
+  set(_test phantom_case.${preset}.s${seed})
+  set(_params)
+  if(ARGC GREATER 2)
+    set(_dir ${_dir}-${ARGV2})
+    set(_test ${_test}.${ARGV2})
+    set(_params --params ${CMAKE_SOURCE_DIR}/data/phantom/patches/${ARGV2}.json)
+  endif()
+  add_test(NAME ${_test}
+    COMMAND $<TARGET_FILE:evardeploy> phantom --preset ${preset} --seed ${seed} ${_params}
+            -o ${EVAR_PHANTOM_CASES_DIR}/${_dir}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(phantom_case.${preset}.s${seed} PROPERTIES FIXTURES_SETUP phantom_cases TIMEOUT 300)
+  set_tests_properties(${_test} PROPERTIES FIXTURES_SETUP phantom_cases TIMEOUT 300)
 endfunction()
 
 function(evar_add_phantom_cases)
@@ -73,7 +87,13 @@ function(evar_add_phantom_cases)
     string(REPLACE ":" ";" _parts "${extra}")
     list(GET _parts 0 _preset)
     list(GET _parts 1 _seed)
-    evar_add_phantom_case(${_preset} ${_seed})
+    list(LENGTH _parts _n)
+    if(_n GREATER 2)
+      list(GET _parts 2 _patch)
+      evar_add_phantom_case(${_preset} ${_seed} ${_patch})
+    else()
+      evar_add_phantom_case(${_preset} ${_seed})
+    endif()
   endforeach()
 endfunction()
 

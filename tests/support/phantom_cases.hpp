@@ -12,21 +12,24 @@
 
 namespace evar::test {
 
-/// One generated case: `evardeploy phantom --preset preset --seed seed -o dir`.
+/// One generated case: `evardeploy phantom --preset preset --seed seed [--params
+/// data/phantom/patches/<patch>.json] -o dir`.
 struct PhantomCaseId {
   std::string preset;
   std::uint64_t seed = 0;
+  std::string patch{};  ///< a data/phantom/patches name drawn over the preset; "" = the preset as it is
   /// EVAR_CASES_DIR (environment) overrides the fixture's directory: cases generated
-  /// elsewhere, e.g. at more seeds (docs/CONTRIBUTING.md).
+  /// elsewhere, e.g. at more seeds (docs/CONTRIBUTING.md). <preset>-s<seed>[-<patch>].
   std::filesystem::path dir() const {
     const char* other = std::getenv("EVAR_CASES_DIR");
-    return std::filesystem::path(other ? other : EVAR_PHANTOM_CASES_DIR) / (preset + "-s" + std::to_string(seed));
+    return std::filesystem::path(other ? other : EVAR_PHANTOM_CASES_DIR) /
+           (preset + "-s" + std::to_string(seed) + (patch.empty() ? "" : "-" + patch));
   }
   std::string case_json() const { return (dir() / "case.json").string(); }
   std::string truth_json() const { return (dir() / "truth.json").string(); }
   /// GoogleTest-safe name, e.g. "bifurcated_20_s1".
   std::string name() const {
-    std::string n = preset + "_s" + std::to_string(seed);
+    std::string n = preset + "_s" + std::to_string(seed) + (patch.empty() ? "" : "_" + patch);
     for (char& ch : n)
       if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
     return n;
@@ -34,7 +37,9 @@ struct PhantomCaseId {
 };
 
 /// How GoogleTest prints a case in test names' parameters.
-inline void PrintTo(const PhantomCaseId& id, std::ostream* os) { *os << id.preset << " seed " << id.seed; }
+inline void PrintTo(const PhantomCaseId& id, std::ostream* os) {
+  *os << id.preset << " seed " << id.seed << (id.patch.empty() ? "" : " with " + id.patch);
+}
 
 inline std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;

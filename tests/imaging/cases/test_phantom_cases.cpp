@@ -909,3 +909,48 @@ TEST(PhantomCasePlace, AChainNoWirePlaceHoldsIsPlacedByItsMarkersAlone) {
     expect_observed_at_truth(alone, i);
   }
 }
+
+// The limb sized to its iliac (data/phantom/patches/limb-sized-iliac.json; docs/phantom.md):
+// oblique seed 4's ipsilateral rings 11–13 and 15 are observed through their leg's chain, each
+// measured by its deformed model within the figures (measured ≤ 0.3 px, ≤ 2.2 %);
+// ring 14 fits too loosely for a leg's ring and says so; the trunk's rings (7–10 beside the
+// gate, the gate's 16–19) are not observed.
+TEST(PhantomCaseLegs, WithTheLimbSizedToItsIliacTheLimbsRingsAreObservedThroughTheirChain) {
+  const DetectedCase c(test::PhantomCaseId{"oblique", 4, "limb-sized-iliac"});
+  for (const std::size_t i : {11, 12, 13, 15}) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(c.obs[i].measured_by, imaging::Measures::deformed_model);
+    expect_observed_at_truth(c, i);
+  }
+  EXPECT_FALSE(c.obs[14].observed);
+  EXPECT_NE(c.obs[14].reason.find("leg's ring"), std::string::npos) << c.obs[14].reason;
+  for (const std::size_t i : {7, 8, 9, 10, 16, 17, 18, 19}) {
+    EXPECT_FALSE(c.obs[i].observed) << i;
+    EXPECT_NE(c.obs[i].reason.find("sewn beside the other legs"), std::string::npos) << i << ": " << c.obs[i].reason;
+  }
+}
+
+// Bifurcated-20 seed 3 with the limb-sized iliac: ring 0 fits loosely (0.32 px²) 7 px off its
+// truth, its 4 markers 6.7 px off that fit, and its refit where they put it fits at 0.85 px²:
+// it is refused for its markers ("its 4 markers lie ..."), and the refits between its
+// neighbours place it (measured 0.1 px off, d_p 0.1 %).
+TEST(PhantomCaseMarkers, ALooseRingItsMarkersContradictIsRefusedAndPlacedByItsNeighbours) {
+  const test::PhantomCaseId id{"bifurcated-20", 3, "limb-sized-iliac"};
+  const DetectedCase alone = detected_without(id, {&imaging::DetectionParams::refit_between_neighbours}), c(id);
+  EXPECT_FALSE(alone.obs[0].observed);
+  EXPECT_NE(alone.obs[0].reason.find("markers lie"), std::string::npos) << alone.obs[0].reason;
+  expect_observed_at_truth(c, 0);
+}
+
+// Oblique seed 3 with the limb-sized iliac: the wire's best places for the main body lie
+// 80–90 mm down the line, over the limb's wire, none with ring 0's markers on blobs; placed by
+// its markers alone, rings 0–2 are observed within the figures (without: no main ring).
+TEST(PhantomCasePlace, AChainTheWirePlacesOverTheLimbIsPlacedByItsMarkersAlone) {
+  const test::PhantomCaseId id{"oblique", 3, "limb-sized-iliac"};
+  const DetectedCase without = detected_without(id, {&imaging::DetectionParams::place_by_markers_alone}), c(id);
+  for (const std::size_t i : {0, 1, 2}) {
+    SCOPED_TRACE(i);
+    EXPECT_FALSE(without.obs[i].observed);
+    expect_observed_at_truth(c, i);
+  }
+}
