@@ -105,21 +105,29 @@ void validate(const Image2D& view, const DetectionContext& ctx) {
   require_positive(ctx.marker_diameter_mm, "detect_stents: marker_diameter_mm");
 }
 
-// Why a leg's ring's two measures (its rigid model's end widths `model_dp`, `model_dd` and
-// centre; its deformed model's) disagree beyond DetectionParams::leg_measure_agreement and
-// leg_center_agreement_px, or "" where they agree.
-std::string leg_measures_disagree(const StentRegion& r, const DetectionParams& params, double model_dp, double model_dd) {
-  if (r.deformed_curve_px.size() < 3)
-    return "its leg ring's model could not be deformed onto its wire, which a leg's ring is measured by";
-  const double dp = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
-               dd = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
-  const double off = std::max(std::abs(dp / model_dp - 1.0), std::abs(dd / model_dd - 1.0));
+// A leg's ring's measures by its deformed model (end widths, px), and why they and its rigid
+// model's (end widths `model_dp`, `model_dd`, centre) disagree beyond
+// DetectionParams::leg_measure_agreement and leg_center_agreement_px ("" where they agree).
+struct LegMeasures {
+  double dp = 0.0, dd = 0.0;
+  std::string doubt;
+};
+LegMeasures leg_measures(const StentRegion& r, const DetectionParams& params, double model_dp, double model_dd) {
+  LegMeasures m;
+  if (r.deformed_curve_px.size() < 3) {
+    m.doubt = "its leg ring's model could not be deformed onto its wire, which a leg's ring is measured by";
+    return m;
+  }
+  m.dp = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt);
+  m.dd = end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt);
+  const double off = std::max(std::abs(m.dp / model_dp - 1.0), std::abs(m.dd / model_dd - 1.0));
   const double moved_px = (r.deformed_center_px - r.center_px).norm();
-  if (off <= params.leg_measure_agreement && moved_px <= params.leg_center_agreement_px) return "";
-  return cat("its leg ring's rigid and deformed models disagree: d_p ", fixed(model_dp, 1), " / ", fixed(dp, 1),
-             " px, d_d ", fixed(model_dd, 1), " / ", fixed(dd, 1), " px, centres ", fixed(moved_px, 2),
-             " px apart (expected within ", fixed(100.0 * params.leg_measure_agreement, 0), " % and ",
-             fixed(params.leg_center_agreement_px, 2), " px)");
+  if (off > params.leg_measure_agreement || moved_px > params.leg_center_agreement_px)
+    m.doubt = cat("its leg ring's rigid and deformed models disagree: d_p ", fixed(model_dp, 1), " / ", fixed(m.dp, 1),
+                  " px, d_d ", fixed(model_dd, 1), " / ", fixed(m.dd, 1), " px, centres ", fixed(moved_px, 2),
+                  " px apart (expected within ", fixed(100.0 * params.leg_measure_agreement, 0), " % and ",
+                  fixed(params.leg_center_agreement_px, 2), " px)");
+  return m;
 }
 
 // Count-only markers: each goes to the observed stent whose hull holds it, or the nearest
@@ -502,15 +510,14 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       // Two measures of a leg's ring: its rigid model and that model deformed onto its wire.
       // Where they differ by more than the issue's own tolerance (or the deformation failed),
       // one of them is off and neither is passed off as the ring.
-      const std::string doubt = leg_measures_disagree(r, params, model_dp, model_dd);
-      if (!doubt.empty()) {
+      const LegMeasures leg = leg_measures(r, params, model_dp, model_dd);
+      if (!leg.doubt.empty()) {
         o = StentObservation{};
         o.stent_index = static_cast<int>(i);
-        o.reason = doubt;
+        o.reason = leg.doubt;
         continue;
       }
-      measure_by(r.deformed_curve_px, r.deformed_center_px, end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, false, r.sin_tilt),
-                 end_width(r.deformed_curve_px, r.axis_prior_px, params.end_band_fraction, true, r.sin_tilt), Measures::deformed_model);
+      measure_by(r.deformed_curve_px, r.deformed_center_px, leg.dp, leg.dd, Measures::deformed_model);
     } else if (has_model && (r.model_fits || spans || wider_than_unloaded))
       measure_by(r.model_curve_px, r.center_px, model_dp, model_dd, Measures::model);
     else if (deformed)

@@ -550,14 +550,15 @@ std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionCont
         for (const int s : ctx.branches[bj].stents)
           others_end_mm = std::max(others_end_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(s)]) +
                                                       0.5 * ctx.stents[static_cast<std::size_t>(s)].height_mm);
+    auto start_mm = [&](std::size_t i) { return branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm; };
+    auto sewn_beside = [&](std::size_t i) { return start_mm(i) < others_end_mm + params.leg_beside_slack_mm; };
     // The run from the leg's last ring, and what ended it.
     std::vector<std::size_t> run;
     std::string ended;
     for (std::size_t k = b.stents.size(); k-- > 0;) {
       const std::size_t i = static_cast<std::size_t>(b.stents[k]);
-      const double start_mm = branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm;
-      if (start_mm < others_end_mm + params.leg_beside_slack_mm) {
-        ended = cat("stent ", i, " is sewn beside the other legs' rings (from ", fixed(start_mm, 1),
+      if (sewn_beside(i)) {
+        ended = cat("stent ", i, " is sewn beside the other legs' rings (from ", fixed(start_mm(i), 1),
                     " mm along its leg; theirs reach ", fixed(others_end_mm, 1), " mm)");
         break;
       }
@@ -588,10 +589,9 @@ std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionCont
     for (const int s : b.stents) {
       const std::size_t i = static_cast<std::size_t>(s);
       const bool in_run = std::find(run.begin(), run.end(), i) != run.end();
-      const double start_mm = branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm;
       // Its own reason first, then its chain's.
-      if (start_mm < others_end_mm + params.leg_beside_slack_mm)
-        why[i] = cat("it is sewn beside the other legs' rings (from ", fixed(start_mm, 1), " mm along its leg; theirs reach ",
+      if (sewn_beside(i))
+        why[i] = cat("it is sewn beside the other legs' rings (from ", fixed(start_mm(i), 1), " mm along its leg; theirs reach ",
                      fixed(others_end_mm, 1), " mm), where either leg's ring fits may lie on the other's wire");
       else if (!fits[i].fitted)
         why[i] = fits[i].reason.empty() ? std::string("it has no ring fit") : fits[i].reason;

@@ -1038,6 +1038,12 @@ std::vector<Vec2> starts_moved_along(const DetectionContext& ctx, const std::vec
 // then moved so, unless it is the wire's best (where the markers agree, the wire holds it).
 constexpr double kMarkerSlideFraction = 0.3;
 
+// Whether markers settle a place: `best` of `expected` on blobs there, at least half of them
+// and 2 more than the `second` best place.
+bool markers_settle(int best, int second, int expected) {
+  return expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2;
+}
+
 // Where no place the wire offers has its markers on blobs: every place along the line
 // (1 mm steps, the wire's best place's starts moved there) is tried for its markers alone,
 // and the one whose predicted markers have blobs — at least half of them and 2 more than at
@@ -1060,14 +1066,14 @@ int place_by_markers_alone(const DetectionContext& ctx, const BranchContext& bra
     const std::vector<Vec2> moved = starts_moved_along(ctx, branch.stents, path_index, from.place_mm, from.starts, place - from.place_mm);
     support.emplace_back(place, marker_support(ctx, branch.stents, path_index, moved, blobs, match_mm, &expected));
   }
-  if (support.empty() || expected < 2) return -1;
+  if (support.empty()) return -1;
   const auto best = std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   int second = 0;
   for (const auto& [place, sup] : support)
     if (std::abs(place - best->first) > 0.5 * spacing_mm) second = std::max(second, sup);
   log::debug("ring fit: branch ", branch.id, ": no place the wire offers has its markers; by its markers alone at ",
              fixed(best->first, 1), " mm: ", best->second, " of ", expected, " on blobs (elsewhere at most ", second, ")");
-  if (!(best->second >= std::max(2, (expected + 1) / 2) && best->second >= second + 2)) return -1;
+  if (!markers_settle(best->second, second, expected)) return -1;
   ChainPlace c;
   c.place_mm = best->first;
   c.margin = std::numeric_limits<double>::infinity();
@@ -1118,7 +1124,7 @@ int place_by_markers(const DetectionContext& ctx, const BranchContext& branch, i
         second = std::max(second, support);
       }
     }
-    if (!(expected >= 2 && best >= std::max(2, (expected + 1) / 2) && best >= std::max(second, 0) + 2)) {
+    if (!markers_settle(best, second, expected)) {
       if (steps == 0 && slide_steps > 0 && expected >= 2) continue;
       return markers_alone ? place_by_markers_alone(ctx, branch, path_index, places, blobs, match_mm, spacing_mm) : -1;
     }
