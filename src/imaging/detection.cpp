@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "imaging/cell_grid.hpp"
 #include "imaging/line_filter.hpp"
 #include "imaging/markers.hpp"
 #include "imaging/measure.hpp"
@@ -271,9 +272,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     const bool close_and_trusted = status[i].empty() && measured_as_close(i);
     if (!fits[i].fitted || ctx.stents[i].branch != 0 || !(under_other_branch[i] || close_and_trusted)) continue;
     const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
-    std::erase_if(owned[i], [&](int g) {
-      return distance_to_polyline(Vec2(g % map.width, g / map.width), fits[i].curve_px, true) > close_px;
-    });
+    const NearCurves model({&fits[i].curve_px}, close_px);
+    std::erase_if(owned[i], [&](int g) { return !model.within(Vec2(g % map.width, g / map.width), close_px); });
   }
   std::vector<std::size_t> to_deform;
   for (std::size_t i = 0; i < regions.size(); ++i) {
@@ -344,9 +344,8 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // of a leg ring's pixels another's without this cut).
     if (r.leg_ring) {
       const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
-      std::erase_if(r.pixels, [&](int g) {
-        return distance_to_polyline(Vec2(g % map.width, g / map.width), r.deformed_curve_px, true) > close_px;
-      });
+      const NearCurves model({&r.deformed_curve_px}, close_px);
+      std::erase_if(r.pixels, [&](int g) { return !model.within(Vec2(g % map.width, g / map.width), close_px); });
     }
   }
 }
@@ -490,7 +489,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px: ", r.leg_ring ? "leg ring: deformed model, if it agrees" : r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
+                 fixed(model_dd, 2), " px", deformed || wider_than_unloaded ? cat("; deformed d_p ", fixed(deformed_dp, 2), " d_d ", fixed(deformed_dd, 2), " px") : std::string(),
+                 ": ", r.leg_ring ? "leg ring: deformed model, if it agrees" : r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
     auto measure_by = [&](const std::vector<Vec2>& curve, const Vec2& center, double dp, double dd, Measures how) {

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "imaging/cell_grid.hpp"
 #include "imaging/measure.hpp"
 
 namespace evar::imaging {
@@ -511,6 +512,10 @@ std::pair<int, int> wire_beyond_last_ring(const WireMap& map, const RingFit& f, 
   for (const double t : {t0, beyond})
     for (const double s : {-w, w}) box.extend(f.center_px + t * a + s * n);
   int own = 0, unexplained = 0;
+  std::vector<const std::vector<Vec2>*> curves;
+  for (const RingFit& g : fits)
+    if (g.fitted) curves.push_back(&g.curve_px);
+  const NearCurves models(std::move(curves), near_px);
   const int u0 = std::max(map.roi_u0, static_cast<int>(std::floor(box.min().x()))),
             u1 = std::min(map.roi_u0 + map.roi_width - 1, static_cast<int>(std::ceil(box.max().x())));
   const int v0 = std::max(map.roi_v0, static_cast<int>(std::floor(box.min().y()))),
@@ -523,10 +528,7 @@ std::pair<int, int> wire_beyond_last_ring(const WireMap& map, const RingFit& f, 
       if (std::abs(d.dot(n)) > w || t < t0 || t > beyond) continue;
       if (t <= t1) { ++own; continue; }
       if (t < t1 + gap) continue;
-      bool explained = false;
-      for (const RingFit& g : fits)
-        if (g.fitted && !g.curve_px.empty() && distance_to_polyline(p, g.curve_px, true) <= near_px) { explained = true; break; }
-      if (!explained) ++unexplained;
+      if (!models.within(p, near_px)) ++unexplained;
     }
   return {unexplained, own};
 }

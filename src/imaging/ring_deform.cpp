@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "core/polyline.hpp"
+#include "imaging/cell_grid.hpp"
 
 namespace evar::imaging {
 namespace {
@@ -152,6 +153,23 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
   };
   double fwd2 = 0.0, rev2 = 0.0;
   int nf = 0, nr = 0;
+  // The matches' grids: the wire once; the model's segments each pass. Cells of 4 px, over
+  // the wire's box widened by the farthest reach (a segment beyond it matches no pixel).
+  Vec2 wire_lo = wire_px.front(), wire_hi = wire_px.front();
+  for (const Vec2& w : wire_px) {
+    wire_lo = wire_lo.cwiseMin(w);
+    wire_hi = wire_hi.cwiseMax(w);
+  }
+  const double widest_reach = std::max(params.match_px, params.first_match_px);
+  CellGrid wire_grid, segment_grid;
+  wire_grid.reset(wire_lo, wire_hi, 4.0);
+  wire_grid.build(wire_px.size(), [&](std::size_t i, Vec2& a, Vec2& b) { a = b = wire_px[i]; });
+  segment_grid.reset(wire_lo - Vec2(widest_reach, widest_reach), wire_hi + Vec2(widest_reach, widest_reach), 4.0);
+  struct Rev { std::size_t k; double t; Vec2 w; };
+  std::vector<std::pair<std::size_t, Vec2>> forward;
+  std::vector<Rev> reverse;
+  forward.reserve(n);
+  reverse.reserve(wire_px.size());
   for (int it = 0; it <= params.iterations; ++it) {
     // Coarse to fine: wire the rigid model misses by more than match_px is reached first.
     const double reach = std::max(params.match_px, params.first_match_px - it * (params.first_match_px - params.match_px) / std::max(1, params.iterations / 2));
@@ -161,32 +179,37 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
     g.setZero();
     fwd2 = rev2 = 0.0;
     nf = nr = 0;
-    // Forward: each sample to its nearest wire pixel.
-    std::vector<std::pair<std::size_t, Vec2>> forward;
+    // Forward: each sample to its nearest wire pixel (ties: the first pixel, as a scan in
+    // order would give).
+    forward.clear();
     for (std::size_t k = 0; k < n; ++k) {
       double best = match2;
-      const Vec2* hit = nullptr;
-      for (const Vec2& w : wire_px) {
-        const double d2 = (w - x[k]).squaredNorm();
-        if (d2 < best) { best = d2; hit = &w; }
-      }
-      if (hit) forward.emplace_back(k, *hit);
+      std::size_t hit = wire_px.size();
+      wire_grid.visit_near(x[k], reach, [&](std::size_t i) {
+        const double d2 = (wire_px[i] - x[k]).squaredNorm();
+        if (d2 < best || (d2 == best && i < hit)) { best = d2; hit = i; }
+      });
+      if (hit < wire_px.size() && best < match2) forward.emplace_back(k, wire_px[hit]);
     }
-    // Reverse: each wire pixel to its nearest point of the model polyline.
-    struct Rev { std::size_t k; double t; Vec2 w; };
-    std::vector<Rev> reverse;
+    // Reverse: each wire pixel to its nearest point of the model polyline (ties: the first
+    // segment).
+    segment_grid.build(n, [&](std::size_t k, Vec2& a, Vec2& b) {
+      a = x[k].cwiseMin(x[(k + 1) % n]);
+      b = x[k].cwiseMax(x[(k + 1) % n]);
+    });
+    reverse.clear();
     for (const Vec2& w : wire_px) {
       double best = match2, bt = 0.0;
       std::size_t bk = n;
-      for (std::size_t k = 0; k < n; ++k) {
+      segment_grid.visit_near(w, reach, [&](std::size_t k) {
         const Vec2& a = x[k];
         const Vec2 ab = x[(k + 1) % n] - a;
         const double l2 = ab.squaredNorm();
         const double t = l2 > 0.0 ? std::clamp((w - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
         const double d2 = (a + t * ab - w).squaredNorm();
-        if (d2 < best) { best = d2; bk = k; bt = t; }
-      }
-      if (bk < n) reverse.push_back({bk, bt, w});
+        if (d2 < best || (d2 == best && k < bk)) { best = d2; bk = k; bt = t; }
+      });
+      if (bk < n && best < match2) reverse.push_back({bk, bt, w});
     }
     const double wf = forward.empty() ? 0.0 : 1.0 / static_cast<double>(forward.size());
     const double wr = reverse.empty() ? 0.0 : 1.0 / static_cast<double>(reverse.size());

@@ -1055,6 +1055,10 @@ int place_by_markers_alone(const DetectionContext& ctx, const BranchContext& bra
                            std::vector<ChainPlace>& places, const std::vector<Vec2>& blobs, double match_mm,
                            double spacing_mm) {
   if (places.empty() || !std::isfinite(spacing_mm)) return -1;
+  // Fewer than 2 markers on the branch settle no place (markers_settle): no scan.
+  int markers = 0;
+  for (const int i : branch.stents) markers += static_cast<int>(ctx.stents[static_cast<std::size_t>(i)].marker_positions_mm.size());
+  if (markers < 2) return -1;
   const ProjectedPath& path = ctx.paths[static_cast<std::size_t>(path_index)];
   if (path.arc_mm.empty()) return -1;
   const ChainPlace& from = places.front();
