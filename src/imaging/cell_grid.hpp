@@ -49,6 +49,44 @@ class CellGrid {
       for_cells(boxes_[i], [&](std::size_t c) { items_[fill_[c]++] = i; });
   }
 
+  /// For a nearest-item search: calls visit(i) for the items in the cells around p, ring of
+  /// cells by ring of cells outwards, until the ring cannot hold an item nearer than the best
+  /// so far, which visit returns (its distance, px; +∞ while none). Every item that lies
+  /// within `reach` of p and strictly nearer than the final best is visited (an item's
+  /// nearest point to p lies in one of its cells, and the cells of ring r are at least
+  /// (r − 1) cells from p), so the nearest item — with ties, the lowest index the caller
+  /// keeps — is what a scan of every item would give.
+  template <class Visit>
+  void visit_outward(const Vec2& p, double reach, Visit visit) const {
+    const Range all = cell_range(p - Vec2(reach, reach), p + Vec2(reach, reach));
+    if (all.x0 > all.x1 || all.y0 > all.y1) return;  // the reach misses the grid
+    const double fx = std::clamp((p.x() - lo_.x()) * inv_cell_, -1e6, 1e6), fy = std::clamp((p.y() - lo_.y()) * inv_cell_, -1e6, 1e6);
+    const int cx = static_cast<int>(std::floor(fx)), cy = static_cast<int>(std::floor(fy));
+    const double cell = 1.0 / inv_cell_;
+    double best = std::numeric_limits<double>::infinity();
+    auto cell_items = [&](int x, int y) {
+      if (x < all.x0 || x > all.x1 || y < all.y0 || y > all.y1) return;
+      const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) best = visit(items_[k]);
+    };
+    const int rings = std::max({cx - all.x0, all.x1 - cx, cy - all.y0, all.y1 - cy});
+    for (int r = 0; r <= rings; ++r) {
+      if (r == 0) {
+        cell_items(cx, cy);
+      } else {
+        for (int x = cx - r; x <= cx + r; ++x) {
+          cell_items(x, cy - r);
+          cell_items(x, cy + r);
+        }
+        for (int y = cy - r + 1; y <= cy + r - 1; ++y) {
+          cell_items(cx - r, y);
+          cell_items(cx + r, y);
+        }
+      }
+      if (best < r * cell) return;  // ring r + 1 lies at least r cells away
+    }
+  }
+
   /// Calls visit(i) for every item in a cell that the square p ± reach overlaps (an item
   /// spanning several cells may be visited more than once).
   template <class Visit>

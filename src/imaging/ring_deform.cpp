@@ -132,28 +132,26 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
       J[k] = projection_jacobian(P, X[k]);
     }
   };
-  // Adds w·|e + G δ|² for a residual e whose Jacobian in the two apices' displacements is
-  // G = [ga | gb] (2×3 each).
+  // Adds w·|e + G δ|² for a residual e whose Jacobian in the displacements of the two apices
+  // around sample k is G = scale·[(1 − f)·J | f·J] (J: the sample's projection Jacobian, f
+  // its blend): J^T J and J^T e once, each block a multiple of them.
   Eigen::MatrixXd A(np, np);
   Eigen::VectorXd g(np);
-  auto add = [&](const Vec2& e, std::size_t a, const Eigen::Matrix<double, 2, 3>& ga, std::size_t b,
-                 const Eigen::Matrix<double, 2, 3>& gb, double w) {
-    const Eigen::Index ia = static_cast<Eigen::Index>(3 * a), ib = static_cast<Eigen::Index>(3 * b);
-    A.block<3, 3>(ia, ia) += w * ga.transpose() * ga;
-    A.block<3, 3>(ib, ib) += w * gb.transpose() * gb;
-    A.block<3, 3>(ia, ib) += w * ga.transpose() * gb;
-    A.block<3, 3>(ib, ia) += w * gb.transpose() * ga;
-    g.segment<3>(ia) += w * ga.transpose() * e;
-    g.segment<3>(ib) += w * gb.transpose() * e;
-  };
-  // A sample's Jacobian in its two apices: (1 − f)·J and f·J.
-  auto sample_terms = [&](std::size_t k, double scale, Eigen::Matrix<double, 2, 3>& ga, Eigen::Matrix<double, 2, 3>& gb) {
-    ga = scale * (1.0 - frac[k]) * J[k];
-    gb = scale * frac[k] * J[k];
+  auto add = [&](const Vec2& e, std::size_t k, double scale, double w) {
+    const Eigen::Matrix3d jtj = J[k].transpose() * J[k];
+    const Vec3 jte = J[k].transpose() * e;
+    const double alpha = scale * (1.0 - frac[k]), beta = scale * frac[k];
+    const Eigen::Index ia = static_cast<Eigen::Index>(3 * lo[k]), ib = static_cast<Eigen::Index>(3 * ((lo[k] + 1) % m));
+    A.block<3, 3>(ia, ia) += (w * alpha * alpha) * jtj;
+    A.block<3, 3>(ib, ib) += (w * beta * beta) * jtj;
+    A.block<3, 3>(ia, ib) += (w * alpha * beta) * jtj;
+    A.block<3, 3>(ib, ia) += (w * alpha * beta) * jtj;
+    g.segment<3>(ia) += (w * alpha) * jte;
+    g.segment<3>(ib) += (w * beta) * jte;
   };
   double fwd2 = 0.0, rev2 = 0.0;
   int nf = 0, nr = 0;
-  // The matches' grids: the wire once; the model's segments each pass. Cells of 4 px, over
+  // The matches' grids: the wire once; the model's segments each pass. Cells of 3 px, over
   // the wire's box widened by the farthest reach (a segment beyond it matches no pixel).
   Vec2 wire_lo = wire_px.front(), wire_hi = wire_px.front();
   for (const Vec2& w : wire_px) {
@@ -162,9 +160,9 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
   }
   const double widest_reach = std::max(params.match_px, params.first_match_px);
   CellGrid wire_grid, segment_grid;
-  wire_grid.reset(wire_lo, wire_hi, 4.0);
+  wire_grid.reset(wire_lo, wire_hi, 3.0);
   wire_grid.build(wire_px.size(), [&](std::size_t i, Vec2& a, Vec2& b) { a = b = wire_px[i]; });
-  segment_grid.reset(wire_lo - Vec2(widest_reach, widest_reach), wire_hi + Vec2(widest_reach, widest_reach), 4.0);
+  segment_grid.reset(wire_lo - Vec2(widest_reach, widest_reach), wire_hi + Vec2(widest_reach, widest_reach), 3.0);
   struct Rev { std::size_t k; double t; Vec2 w; };
   std::vector<std::pair<std::size_t, Vec2>> forward;
   std::vector<Rev> reverse;
@@ -185,9 +183,10 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
     for (std::size_t k = 0; k < n; ++k) {
       double best = match2;
       std::size_t hit = wire_px.size();
-      wire_grid.visit_near(x[k], reach, [&](std::size_t i) {
+      wire_grid.visit_outward(x[k], reach, [&](std::size_t i) {
         const double d2 = (wire_px[i] - x[k]).squaredNorm();
         if (d2 < best || (d2 == best && i < hit)) { best = d2; hit = i; }
+        return std::sqrt(best);
       });
       if (hit < wire_px.size() && best < match2) forward.emplace_back(k, wire_px[hit]);
     }
@@ -201,25 +200,24 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
     for (const Vec2& w : wire_px) {
       double best = match2, bt = 0.0;
       std::size_t bk = n;
-      segment_grid.visit_near(w, reach, [&](std::size_t k) {
+      segment_grid.visit_outward(w, reach, [&](std::size_t k) {
         const Vec2& a = x[k];
         const Vec2 ab = x[(k + 1) % n] - a;
         const double l2 = ab.squaredNorm();
         const double t = l2 > 0.0 ? std::clamp((w - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
         const double d2 = (a + t * ab - w).squaredNorm();
         if (d2 < best || (d2 == best && k < bk)) { best = d2; bk = k; bt = t; }
+        return std::sqrt(best);
       });
       if (bk < n && best < match2) reverse.push_back({bk, bt, w});
     }
     const double wf = forward.empty() ? 0.0 : 1.0 / static_cast<double>(forward.size());
     const double wr = reverse.empty() ? 0.0 : 1.0 / static_cast<double>(reverse.size());
-    Eigen::Matrix<double, 2, 3> ga, gb;
     for (const auto& [k, p] : forward) {
       const Vec2 e = x[k] - p;
       fwd2 += e.squaredNorm();
       ++nf;
-      sample_terms(k, 1.0, ga, gb);
-      add(e, lo[k], ga, (lo[k] + 1) % m, gb, wf);
+      add(e, k, 1.0, wf);
     }
     for (const Rev& r : reverse) {
       const std::size_t k1 = (r.k + 1) % n;
@@ -227,10 +225,8 @@ DeformedRing deform_ring(const RingFit& ring, const Mat34& P, const std::vector<
       rev2 += e.squaredNorm();
       ++nr;
       // The segment's point moves with both its ends' samples (each with its two apices).
-      sample_terms(r.k, 1.0 - r.t, ga, gb);
-      add(e, lo[r.k], ga, (lo[r.k] + 1) % m, gb, wr);
-      sample_terms(k1, r.t, ga, gb);
-      add(e, lo[k1], ga, (lo[k1] + 1) % m, gb, wr);
+      add(e, r.k, 1.0 - r.t, wr);
+      add(e, k1, r.t, wr);
     }
     if (it == params.iterations) break;  // the last pass only measures
     // Priors: each apex near the rigid pose, and near its same-row neighbour.
