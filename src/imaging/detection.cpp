@@ -319,6 +319,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     r.leg_ring = ctx.stents[i].branch != 0;
     r.model_fits = measured_as_close(i) && !r.leg_ring;
     r.model_curve_px = f.curve_px;
+    r.marker_candidates_px = f.marker_candidates_px;
     r.reason = status[i];
     r.deformed_curve_px.clear();
     // A loose fit may not span its wire; then its model deformed onto the ring's own pixels
@@ -489,7 +490,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px", deformed || wider_than_unloaded ? cat("; deformed d_p ", fixed(deformed_dp, 2), " d_d ", fixed(deformed_dd, 2), " px") : std::string(),
+                 fixed(model_dd, 2), " px", deformed || wider_than_unloaded ? cat("; deformed d_p ", fixed(deformed_dp, 2), " d_d ", fixed(deformed_dd, 2), " px; lumen ", fixed(2.0 * r.lumen_radius_mm * r.px_per_mm, 2), " px; unloaded ", fixed(ctx.stents[i].diameter_mm * r.px_per_mm, 2), " px") : std::string(),
                  ": ", r.leg_ring ? "leg ring: deformed model, if it agrees" : r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
@@ -556,7 +557,8 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       const double radius = 0.5 * st.diameter_mm;
       const double lumen = r.path >= 0 ? lumen_radius_at(ctx.paths[static_cast<std::size_t>(r.path)], r.s_center_mm, 0.0) : 0.0;
       models.push_back({o.stent_index, o.barycenter_px, o.axis_direction_px, r.px_per_mm, r.sin_tilt, radius,
-                        lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm});
+                        lumen > 0.0 ? std::min(radius, lumen) : radius, st.height_mm, st.marker_positions_mm,
+                        params.markers_from_ring_pose ? r.marker_candidates_px : std::vector<std::vector<Vec2>>{}});
     }
     std::vector<double> pose_offset_px;
     const std::vector<AssignedMarker> found =

@@ -109,6 +109,15 @@ struct DetectionParams {
   /// half the separation its covariance shows along their predicted direction) instead of
   /// its centre ± half their predicted separation (markers.hpp assign_markers).
   bool marker_pair_shape = true;
+  /// Which blob is which marker is decided from the stent's fitted 3D ring pose (full
+  /// perspective, the twist known up to the ring's symmetry: RingFit::marker_candidates_px)
+  /// instead of its 2D pose's weak perspective, whose twist is searched anew; the pose check
+  /// ("its markers lie … px off") keeps the 2D pose (markers.hpp assign_markers). With the
+  /// limb sized to its iliac, bifurcated-20 s30's two neighbouring markers, 16 px apart, were
+  /// given the wrong blobs (2 of 4 found) and low-dose s19's a wire crossing 11.9 px from its
+  /// marker (a false marker); both right now. On the 240 phantom cases of seeds 1–48, as the
+  /// presets draw them and with the limb-sized iliac, no other row changed.
+  bool markers_from_ring_pose = true;
   /// Ring-model fit (ring_fit.hpp) after the separation, when the context has the device's
   /// wire and the view's projection: each stent's wire is then what its fitted ring explains.
   bool ring_fit = true;

@@ -315,14 +315,15 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
     for (std::size_t b = 0; b < blobs.size(); ++b)
       if ((blobs[b] - m.barycenter_px).norm() <= extent) near.push_back(static_cast<int>(b));
     if (near.empty()) continue;
-    auto cost = [&](double twist, int hand, int sense) {
+    auto set_cost = [&](const std::vector<Vec2>& at) {
       double c = 0.0, d = 0.0;
-      for (const Vec2& p : predict_markers(m, twist, hand, sense)) {
+      for (const Vec2& p : at) {
         nearest(p, &d);
         c += std::min(d * d, loose * loose);
       }
       return c;
     };
+    auto cost = [&](double twist, int hand, int sense) { return set_cost(predict_markers(m, twist, hand, sense)); };
     double best = std::numeric_limits<double>::infinity(), best_twist = 0.0;
     int best_hand = 1, best_sense = 1;
     const int senses = m.sin_tilt > 1e-6 ? 2 : 1;  // untilted: both senses are the same
@@ -338,16 +339,33 @@ std::vector<AssignedMarker> assign_markers(const std::vector<Vec2>& blobs, const
       if (c < best) { best = c; best_twist = t; }
     }
     std::vector<Vec2> pred = predict_markers(m, best_twist, best_hand, best_sense);
+    // Blobs within 2r of the predictions, and the pose offset they show.
+    auto matched = [&](const std::vector<Vec2>& at, std::vector<Vec2>& from, std::vector<Vec2>& to) {
+      from.clear();
+      to.clear();
+      for (const Vec2& p : at) {
+        double d = 0.0;
+        const int b = nearest(p, &d);
+        if (b >= 0 && d <= loose) { from.push_back(p); to.push_back(blobs[static_cast<std::size_t>(b)]); }
+      }
+    };
     std::vector<Vec2> from, to;
-    for (const Vec2& p : pred) {
-      double d = 0.0;
-      const int b = nearest(p, &d);
-      if (b >= 0 && d <= loose) { from.push_back(p); to.push_back(blobs[static_cast<std::size_t>(b)]); }
-    }
+    matched(pred, from, to);
+    // The offset is the weak-perspective pose's, searched over every twist: a ring fit on the
+    // wrong part of its wire shows it there (oblique s27 ring 0: 9.0 px), where the fit's own
+    // pose may put every marker beyond 2r (no offset at all).
     if (pose_offset_px && !from.empty()) {
       Vec2 mean = Vec2::Zero();
       for (std::size_t q = 0; q < from.size(); ++q) mean += to[q] - from[q];
       (*pose_offset_px)[k] = mean.norm() / static_cast<double>(from.size());
+    }
+    // Which blob is which marker: the fitted ring's own pose where given (full perspective,
+    // its twist known up to the ring's symmetry), the best of its candidates.
+    if (!m.candidates_px.empty()) {
+      double best_set = std::numeric_limits<double>::infinity();
+      for (const std::vector<Vec2>& set : m.candidates_px)
+        if (const double c = set_cost(set); c < best_set) { best_set = c; pred = set; }
+      matched(pred, from, to);
     }
     if (from.size() >= 3) pred = fit_similarity(from, to, pred, reach);
     for (std::size_t j = 0; j < pred.size(); ++j)

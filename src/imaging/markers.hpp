@@ -48,6 +48,10 @@ struct MarkerModel {
   double deployed_radius_mm = 0.0;
   double height_mm = 0.0;
   std::vector<Vec3> local_mm;         ///< expected marker positions, stent local frame
+  /// Where the markers appear with the stent's fitted 3D ring pose, one set per twist and
+  /// clock sense the ring's shape leaves open (RingFit::marker_candidates_px). When given,
+  /// assign_markers takes the best of these instead of searching the weak-perspective twist.
+  std::vector<std::vector<Vec2>> candidates_px;
 };
 
 /// Image positions of `m`'s markers for a twist `twist_rad` about its axis. Weak
@@ -70,7 +74,9 @@ struct AssignedMarker {
 /// Found markers; blobs that none references are near no predicted marker (false
 /// positives). Per stent, the twist and senses minimising Σ min(d², (2r)²) over
 /// its predicted markers (d: distance to the nearest blob, r = match_mm · px_per_mm) are
-/// found on a 1° grid then refined to 0.1°; with ≥ 3 blobs within 2r of their predictions,
+/// found on a 1° grid then refined to 0.1° (with MarkerModel::candidates_px, the prediction
+/// then used is the candidate set of least cost; the pose offset below stays the weak
+/// perspective's); with ≥ 3 blobs within 2r of their predictions,
 /// a 2D similarity (shift ≤ r, rotation ≤ 5°, scale within 10 %: the pose's own errors)
 /// fitted to them corrects the prediction; then (blob, marker) pairs within r are taken
 /// nearest first, each blob and each marker at most once. Then a marker left without a blob

@@ -1167,6 +1167,18 @@ void report_fit(const DetectionContext& ctx, std::size_t i, const RingSetup& s, 
     for (const Vec3& w : ctx.stents[i].wire_mm) fit.wire_mm.push_back(s.prob.point(pose, w, c, sn));
     fit.e1 = pose.e1;
     fit.e2 = pose.e2;
+    // The markers move with the ring's pose (the same point(): radius, height, taper and oval
+    // scale them as they do the wire they are sewn to).
+    fit.marker_candidates_px.clear();
+    const std::vector<Vec3>& local = ctx.stents[i].marker_positions_mm;
+    const int turns = std::max(1, ctx.stents[i].peaks);
+    for (int j = 0; j < turns && !local.empty(); ++j)
+      for (const double sense : {1.0, -1.0}) {
+        const double phi = pose.phi + 2.0 * kPi * j / turns, cj = std::cos(phi), sj = std::sin(phi);
+        std::vector<Vec2> set;
+        for (const Vec3& m : local) set.push_back(s.prob.sample(pose, Vec3(m.x(), sense * m.y(), m.z()), cj, sj));
+        fit.marker_candidates_px.push_back(std::move(set));
+      }
   }
   int on = 0, on_own = 0, in = 0;
   for (const Vec2& q : fit.curve_px) {

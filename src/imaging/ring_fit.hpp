@@ -62,6 +62,11 @@ struct RingFit {
   double off_line_px = 0.0;     ///< distance of center_px from its centerline line's projection
   double reach_from_line_px = 0.0;  ///< how far the fit alone moves a ring started on the line (0.45 × its height)
   int path = -1;                ///< the centerline line (DetectionContext::paths) it was fitted beside
+  /// Where the stent's markers (ExpectedStent::marker_positions_mm) appear with this fit's
+  /// pose, in full perspective: one set per twist the ring's shape does not tell apart (the
+  /// fit's, plus each multiple of 2π/peaks) and per clock sense — the markers tell which.
+  /// Empty for a stent without marker positions.
+  std::vector<std::vector<Vec2>> marker_candidates_px;
   /// A refit started where its neighbours and the device's spacing put it came back onto
   /// this fit (ring_checks.cpp): the spacing check then allows it twice the slack.
   bool back_from_its_place = false;

@@ -36,6 +36,8 @@ struct StentRegion {
                                   ///< after a ring fit, the fitted model's projected centre
   bool model_fits = false;        ///< a ring model fits its wire closely (then center_px is the barycenter)
   std::vector<Vec2> model_curve_px;  ///< the fitted ring model's projected wire (empty without a fit)
+  /// The stent's markers as its fitted ring's pose puts them (RingFit::marker_candidates_px).
+  std::vector<std::vector<Vec2>> marker_candidates_px;
   /// A loose fit's model deformed apex by apex onto the ring's own wire (ring_deform.hpp;
   /// DetectionParams::deform_loose_fits): its projected wire and that wire's centroid. Empty
   /// where not deformed.

@@ -131,8 +131,8 @@ constexpr double kMarkerDiameterMm = 1.0;
 std::string stent_name(std::size_t i) { return "stent " + std::to_string(i); }
 
 // Runs the detector on the case and measures it against truth.json.
-CaseFigures evaluate(const test::PhantomCaseId& id) {
-  const DetectedCase dc(id);
+// The figures of `dc`, detected from case `id` (with any parameters).
+CaseFigures evaluate(const test::PhantomCaseId& id, const DetectedCase& dc) {
   CaseFigures f;
   f.stents = static_cast<int>(dc.obs.size());
   require(dc.obs.size() == dc.device.stents.size() && dc.truth.stents.size() == dc.device.stents.size(),
@@ -267,6 +267,8 @@ CaseFigures evaluate(const test::PhantomCaseId& id) {
   f.row = row;
   return f;
 }
+
+CaseFigures evaluate(const test::PhantomCaseId& id) { return evaluate(id, DetectedCase(id)); }
 
 std::string join(const std::vector<std::string>& v) {
   std::string out;
@@ -907,6 +909,34 @@ TEST(PhantomCasePlace, AChainNoWirePlaceHoldsIsPlacedByItsMarkersAlone) {
   for (const std::size_t i : {0, 1}) {
     SCOPED_TRACE(i);
     expect_observed_at_truth(alone, i);
+  }
+}
+
+// Which blob is which marker, from the ring fit's 3D pose (DetectionParams::
+// markers_from_ring_pose). Bifurcated-20 seed 30 with the limb-sized iliac: ring 0 fits
+// closely (0.09 px²), its four markers all on blobs, two of them 16 px apart; the 2D pose's
+// weak perspective, its twist searched anew, gave those two the wrong blobs (2 of 4 found).
+// Low-dose seed 19 with the limb-sized iliac: it gave one of ring 0's markers a wire
+// crossing 11.9 px from it (a false marker) beside the right blob. With the fit's own pose
+// (full perspective, the twist known up to the ring's 2π/peaks) both are right.
+TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
+  {
+    const test::PhantomCaseId id{"bifurcated-20", 30, "limb-sized-iliac"};
+    const DetectedCase without = detected_without(id, {&imaging::DetectionParams::markers_from_ring_pose}), with(id);
+    const CaseFigures before = evaluate(id, without), after = evaluate(id, with);
+    ASSERT_TRUE(with.obs[0].observed) << with.obs[0].reason;
+    EXPECT_EQ(before.markers_found_on_observed, 2);
+    EXPECT_EQ(after.markers_on_observed, 4);
+    EXPECT_EQ(after.markers_found_on_observed, 4);
+    EXPECT_EQ(after.markers_false, 0);
+  }
+  {
+    const test::PhantomCaseId id{"low-dose", 19, "limb-sized-iliac"};
+    const DetectedCase without = detected_without(id, {&imaging::DetectionParams::markers_from_ring_pose}), with(id);
+    const CaseFigures before = evaluate(id, without), after = evaluate(id, with);
+    EXPECT_EQ(before.markers_false, 1);
+    EXPECT_EQ(after.markers_false, 0);
+    EXPECT_GT(after.markers_found, before.markers_found);
   }
 }
 
