@@ -196,9 +196,9 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<char> needs_close_fit(fits.size(), 0);
   for (std::size_t i = 0; i < fits.size(); ++i) {
     needs_close_fit[i] = fits[i].fitted && ctx.stents[i].branch == 0 && under_other_branch[i];
-    if (needs_close_fit[i] && status[i].empty() && !fits_closely(fits[i], params))
+    if (needs_close_fit[i] && status[i].empty() && !fits_closely(fits[i], params, params.under_branch_max_ring_cost_px2))
       status[i] = cat("under the other branches' rings its ring model does not fit closely: ", fixed(fits[i].cost, 2),
-                      " px², expected <= ", fixed(params.max_ring_cost_px2, 2),
+                      " px², expected <= ", fixed(params.under_branch_max_ring_cost_px2, 2),
                       " px² (its wire there is cut to the model, which nothing else checks)");
   }
   // A ring off its place between its neighbours is refused; one refused for its fit is refitted
@@ -233,7 +233,10 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   // wire alone) is trusted, its spacing then checked (DetectionParams::overlap_close_fit_cost_px2).
   const std::vector<char> overlapping_close = trust_overlapping_close_fits(ctx, params, fits, status);
   // Its model gives the ring's measures and its wire is cut to it: a close fit, or one of those.
-  auto measured_as_close = [&](std::size_t i) { return fits_closely(fits[i], params) || overlapping_close[i]; };
+  auto measured_as_close = [&](std::size_t i) {
+    return fits_closely(fits[i], params) || overlapping_close[i] ||
+           (needs_close_fit[i] && fits_closely(fits[i], params, params.under_branch_max_ring_cost_px2));
+  };
   // A ring's wire is followed past its model's reach only when its neighbours' models are
   // trusted: next to a ring whose model is off its wire, that wire is nearest to it.
   auto trusted = [&](std::size_t i) { return fits[i].fitted && status[i].empty(); };
@@ -485,6 +488,14 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       const double widest_px = (1.0 + params.max_deformed_over_unloaded) * ctx.stents[i].diameter_mm * r.px_per_mm;
       wider_than_unloaded = std::max(deformed_dp, deformed_dd) > widest_px;
       deformed = !wider_than_unloaded;
+      // At an end where the ring's wire reaches beyond the rigid model (the reason it was
+      // deformed), the deformed model is no narrower than the rigid one: narrower, it was
+      // pulled inwards — onto other rings' crossing struts or noise — and the rigid width
+      // stands (DetectionParams::deformed_no_narrower).
+      if (params.deformed_no_narrower) {
+        if (model_dp < o.proximal_diameter_px) deformed_dp = std::max(deformed_dp, model_dp);
+        if (model_dd < o.distal_diameter_px) deformed_dd = std::max(deformed_dd, model_dd);
+      }
     }
     if (has_model)
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),

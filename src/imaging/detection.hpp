@@ -168,6 +168,15 @@ struct DetectionParams {
   /// one shape and, pressed into an iliac, touch (oblique s26 ring 13, its limb 67 % wider
   /// than its iliac: 0.20 px², 1.4 px off its truth, 7 % of its pixels its neighbours').
   double leg_max_ring_cost_px2 = 0.15;
+  /// A main ring with another branch's rings over it (the distal ring around the legs'
+  /// gates) has its wire cut to its model, so no hull checks its model there: it is trusted
+  /// only up to this fit cost (px²), and measured by its model. Measured in session 14 on the
+  /// 480 phantom cases of seeds 1–48 (as the presets draw them and with the limb-sized
+  /// iliac): every such ring refused at 0.25–0.67 px² — 11 of them — had its model within
+  /// 0.84 px of its truth and both end widths within 2.5 %; at 0.81 and 1.19 px², d_d −4.7
+  /// and −8.2 %; session 11's bifurcated-20 s9 at 0.74 px², 7–10 % narrow. Twice the close
+  /// bound, well below 0.74.
+  double under_branch_max_ring_cost_px2 = 0.4;
   /// A leg's ring so vouched for is measured by its model deformed onto its wire, and
   /// observed only where that and its rigid model agree: both diameters within this fraction
   /// (the issue's own 3 %) ...
@@ -264,6 +273,14 @@ struct DetectionParams {
   /// 190 phantom cases of seeds 1–38 the rings measured right by their deformed models are
   /// at most 1.013 × their unloaded width (perspective across the ring's depth).
   double max_deformed_over_unloaded = 0.025;
+  /// A loose model deformed onto its wire, at an end where its hull is wider than the rigid
+  /// model (the wire reaches beyond it), measures that end at least as wide as the rigid
+  /// model. Measured in session 14 on the 98 main rings measured by their deformed models on
+  /// the 380 phantom cases of seeds 1–38 (as the presets draw them and with the limb-sized
+  /// iliac): three came out more than 1 % narrower than their rigid model at such an end —
+  /// limb-sized low-dose s27 ring 2, d_p −5.8 % off its truth (rigid −2.0 %); low-dose s32
+  /// ring 4, −1.8 % (rigid +0.6 %); s24 ring 4, −0.3 % (rigid +1.1 %).
+  bool deformed_no_narrower = true;
   /// A branch whose wire fits as well a whole number of stents along its centerline is
   /// placed by its radio-opaque markers: blobs within this (object mm) of where the markers
   /// would be (ring_fit.hpp). Wider than marker_match_mm: the twist is searched on a 5° grid

@@ -218,9 +218,9 @@ int refit_between_neighbours(const WireMap& map, const DetectionContext& ctx, co
           if (why.empty() && std::abs(off_mm) > slack && off_close_side && !back_on_first)
             why = cat("its ring model sits ", fixed(off_mm, 1), " mm along its axis off its place next to its neighbours",
                       first_fit_close ? ", and its first fit elsewhere fitted as closely" : "");
-          // Under the legs a close fit; on the faint wire alone nearly one
-          // (DetectionParams::max_faint_refit_cost_px2).
-          const double max_cost = needs_close_fit[i] ? params.max_ring_cost_px2 : params.max_faint_refit_cost_px2;
+          // Under the legs at most DetectionParams::under_branch_max_ring_cost_px2; on the
+          // faint wire alone nearly a close fit (max_faint_refit_cost_px2).
+          const double max_cost = needs_close_fit[i] ? params.under_branch_max_ring_cost_px2 : params.max_faint_refit_cost_px2;
           if (why.empty() && (faint || needs_close_fit[i]) && !fits_closely(refit, params, max_cost))
             why = cat("its ring model does not fit closely: ", fixed(refit.cost, 2), " px², expected <= ", fixed(max_cost, 2),
                       " px²");

@@ -423,8 +423,12 @@ void expect_every_stent_observed_to_the_issue(const test::PhantomCaseId& id, con
 struct Rescue {
   DetectedCase before, after;
 };
-Rescue expect_rescued_by(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag, std::size_t i) {
-  Rescue r{detected_without(id, {flag}), DetectedCase(id)};
+// `base`: the parameters both runs start from (the rescue's flag then turned off for `before`).
+Rescue expect_rescued_by(const test::PhantomCaseId& id, bool imaging::DetectionParams::*flag, std::size_t i,
+                         const imaging::DetectionParams& base = {}) {
+  imaging::DetectionParams without = base;
+  without.*flag = false;
+  Rescue r{DetectedCase(id, {}, without), DetectedCase(id, {}, base)};
   EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without the rescue";
   expect_observed_at_truth(r.after, i);
   return r;
@@ -644,8 +648,13 @@ TEST(PhantomCaseMarkers, AMarkerAtAStrutsEndIsTakenWhereTheStentsOtherMarkersPla
 // trusted, and the refits between neighbours had none to start from: 0 of 20 observed
 // (session 7). Refitted where they are on the faint wire, rings 4 and 5 fit closely (0.19,
 // 0.12 px², 99 %) in place; ring 6 is then refitted between them and the device's spacing.
+// (Since session 14 ring 6, under the legs' gates, is trusted at its first fit's 0.3 px²
+// (DetectionParams::under_branch_max_ring_cost_px2) and the refits between neighbours start
+// from it; so the case is run with the close bound under the legs that it was found with.)
 TEST(PhantomCaseRefit, ARefusedRingIsRefittedInPlaceOnTheFaintWireWhereNoNeighbourIsTrusted) {
-  const Rescue r = expect_rescued_by({"low-dose", 20}, &imaging::DetectionParams::refit_refused_in_place, 4);
+  imaging::DetectionParams close_under_legs;
+  close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
+  const Rescue r = expect_rescued_by({"low-dose", 20}, &imaging::DetectionParams::refit_refused_in_place, 4, close_under_legs);
   for (std::size_t i = 0; i < r.before.obs.size(); ++i) EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without it";
   expect_observed_at_truth(r.after, 5);
   expect_observed_at_truth(r.after, 6);
@@ -768,6 +777,43 @@ TEST(PhantomCaseMeasures, ADeformedModelWiderThanTheUnloadedRingGivesWayToTheRig
   expect_observed_at_truth(after, i);
 }
 
+// A main ring under the legs' gates is trusted up to 0.4 px² (DetectionParams::
+// under_branch_max_ring_cost_px2; before session 14 only a close fit, ≤ 0.2 px²). With the
+// limb-sized iliac, bifurcated-20 seed 3's distal ring fits at 0.26 px² and oblique seed 3's
+// at 0.38 px² (measured 0.49 and 0.44 px from their truth, end widths within 2.4 %): refused
+// before, now observed within the issue's figures, and with them every main ring of both.
+TEST(PhantomCaseMeasures, AMainRingUnderTheLegsIsTrustedUpToTwiceTheCloseBound) {
+  imaging::DetectionParams close_under_legs;
+  close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
+  for (const test::PhantomCaseId id : {test::PhantomCaseId{"bifurcated-20", 3, "limb-sized-iliac"},
+                                       test::PhantomCaseId{"oblique", 3, "limb-sized-iliac"}}) {
+    SCOPED_TRACE(id.name());
+    const DetectedCase before(id, {}, close_under_legs), after(id);
+    EXPECT_FALSE(before.obs[6].observed);
+    EXPECT_NE(before.obs[6].reason.find("under the other branches' rings"), std::string::npos) << before.obs[6].reason;
+    expect_observed_at_truth(after, 6);
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_TRUE(after.obs[i].observed) << "stent " << i << ": " << after.obs[i].reason;
+  }
+}
+
+// Low-dose seed 27 with the limb-sized iliac: ring 2 (a flare, tilted) fits loosely and
+// its rigid model is narrower than the hull of its wire at both ends (d_p 108.8 against
+// 115.5 px), so it is measured by its model deformed onto its wire — which came out
+// narrower still at the proximal end (104.6 px: 5.8 % narrow; the rigid model 2.0 %).
+// There the wire reaches beyond the rigid model, so the deformed model is held no narrower
+// than it (DetectionParams::deformed_no_narrower): within the issue's figures.
+TEST(PhantomCaseMeasures, ADeformedModelIsNoNarrowerThanTheRigidOneWhereTheWireReachesBeyondIt) {
+  const test::PhantomCaseId id{"low-dose", 27, "limb-sized-iliac"};
+  const DetectedCase before = detected_without(id, {&imaging::DetectionParams::deformed_no_narrower}), after(id);
+  const std::size_t i = 2;
+  ASSERT_TRUE(before.obs[i].observed) << before.obs[i].reason;
+  EXPECT_EQ(before.obs[i].measured_by, imaging::Measures::deformed_model);
+  const test::ProjectedStentTruth t = before.truth_px(i);
+  EXPECT_LT(before.obs[i].proximal_diameter_px / t.proximal_px - 1.0, -0.03) << "d_p already within 3 % without it";
+  EXPECT_EQ(after.obs[i].measured_by, imaging::Measures::deformed_model);
+  expect_observed_at_truth(after, i);
+}
+
 // Tube seed 20's distal ring is coned in its neck: rows of 12.3 and 9.4 mm radius where the
 // lumen is 13.9 mm at its proximal end and 10.5 mm at its centre. Its rigid model, its
 // middle radius bounded by the centre's lumen, fitted loosely (0.95 px²) and too narrow, and
@@ -792,10 +838,14 @@ TEST(PhantomCaseMeasures, AConedRingInItsNeckIsFittedWithEachRowBoundedByItsOwnL
 // by the lumen at their centre and were refused (every refit of them too). Searched again
 // with each row bounded by its own half's lumen (DetectionParams::coned_fits) they are
 // observed at their truth (measured 0.26 px and 0.2 %; 0.12 px and 1.1 %).
+// (Since session 14 bifurcated-20 s36's unconed fit, 0.36 px² under the legs, is trusted too
+// (DetectionParams::under_branch_max_ring_cost_px2): both runs keep the close bound there.)
 TEST(PhantomCaseRefit, ALooseRingWhereTheLumenChangesIsObservedOnceItsRowsAreBoundedApart) {
+  imaging::DetectionParams close_under_legs;
+  close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
   for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"oblique", 16}, std::size_t{2}}, {test::PhantomCaseId{"bifurcated-20", 36}, 6}}) {
     SCOPED_TRACE(id.name());
-    const Rescue r = expect_rescued_by(id, &imaging::DetectionParams::coned_fits, i);
+    const Rescue r = expect_rescued_by(id, &imaging::DetectionParams::coned_fits, i, close_under_legs);
     const CaseFigures f = evaluate(id);
     EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
     EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
