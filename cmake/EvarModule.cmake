@@ -56,12 +56,13 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # rings observed through their chain; bifurcated-20:3, a loose ring its markers contradict;
 # oblique:3, a chain placed by its markers alone; bifurcated-20:30 and low-dose:19, markers
 # told apart by the ring fit's 3D pose; low-dose:27, a deformed model narrower than its rigid
-# one where the wire reaches beyond it).
+# one where the wire reaches beyond it; oblique:16, with oblique:45 as the presets draw it,
+# main rings fitted very closely on their truth ~1 mm off the device's spacing).
 set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
     fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31 oblique:14 tube:20 oblique:16
     bifurcated-20:36 low-dose:35 low-dose:44 oblique:4:limb-sized-iliac bifurcated-20:3:limb-sized-iliac
     oblique:3:limb-sized-iliac bifurcated-20:30:limb-sized-iliac low-dose:19:limb-sized-iliac
-    low-dose:27:limb-sized-iliac)
+    low-dose:27:limb-sized-iliac oblique:16:limb-sized-iliac oblique:45)
 
 # evar_add_phantom_case(preset seed [patch])
 function(evar_add_phantom_case preset seed)

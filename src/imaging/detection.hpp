@@ -149,6 +149,16 @@ struct DetectionParams {
   /// neighbours' fits and the device's spacing give it (deployed spacing within 0.17 mm of
   /// the sewn one on the phantoms; fits on the wrong struts were 1.1–1.4 mm off).
   double spacing_slack_mm = 0.75;
+  /// ... twice that for a main ring whose model lies on its wire all along (fit cost at
+  /// most this, px²). Measured in session 14 on the 480 phantom cases of seeds 1–48 (as the
+  /// presets draw them and with the limb-sized iliac): every main ring the spacing check
+  /// refused at the end was on its truth (8 rings, 0.10–0.58 px off); the 5 of them at
+  /// ≤ 0.01 px² sat 0.8–1.2 mm off their place (oblique s16 rings 2–3 in the sac, s31 ring 3,
+  /// s45 ring 3). The main rings known fitted off their truth within such a distance cost
+  /// more: fenestrated s22 ring 4, 0.17 px² at 1.4 mm (5.4 px off), bifurcated-20 s9 ring 4,
+  /// 0.13 px² (3.2 px off). Not the legs' rings, whose one shape fits a neighbour's wire as
+  /// closely (oblique s21 ring 11 limb-sized: 0.04 px², 3.1 px off, −0.8 mm).
+  double very_close_fit_cost_px2 = 0.05;
   /// Legs' rings are observed only where their leg's chain of fits vouches for them
   /// (ring_checks.hpp vouch_leg_rings) and their fit is close (max_ring_cost_px2; their
   /// model gives their measures): the chain from the leg's end must hold at least this many

@@ -135,10 +135,12 @@ int refuse_off_spacing(const DetectionContext& ctx, const std::vector<RingFit>& 
       const Vec3 axis = (fits[q].center_mm - fits[p].center_mm).normalized();
       const double gap_prev = (fits[i].center_mm - fits[p].center_mm).dot(axis), gap_next = (fits[q].center_mm - fits[i].center_mm).dot(axis);
       const double shift_mm = 0.5 * ((gap_prev - s_prev) - (gap_next - s_next));
-      if (std::abs(shift_mm) <= (fits[i].back_from_its_place ? 2.0 : 1.0) * params.spacing_slack_mm) continue;
+      const bool very_close = ctx.stents[i].branch == 0 && fits[i].cost <= params.very_close_fit_cost_px2;
+      const double slack_mm = (fits[i].back_from_its_place || very_close ? 2.0 : 1.0) * params.spacing_slack_mm;
+      if (std::abs(shift_mm) <= slack_mm) continue;
       status[i] = cat("its ring model sits ", fixed(shift_mm, 1), " mm along its axis off its place between stents ",
                       b.stents[k - 1], " and ", b.stents[k + 1], " (the device's spacing; expected within ",
-                      fixed(params.spacing_slack_mm, 2), " mm)");
+                      fixed(slack_mm, 2), " mm)");
       ++refused;
     }
   return refused;

@@ -777,6 +777,30 @@ TEST(PhantomCaseMeasures, ADeformedModelWiderThanTheUnloadedRingGivesWayToTheRig
   expect_observed_at_truth(after, i);
 }
 
+// Main rings whose model lies on their wire all along (≤ 0.05 px²) are allowed twice the
+// spacing slack (DetectionParams::very_close_fit_cost_px2). Oblique seed 45 (an unseen seed
+// of session 11): ring 3, in the sac, fits at 0.00 px² 0.2 px from its truth, but −0.8 mm
+// off its place between rings 2 and 4. Oblique seed 16 with the limb-sized iliac: rings 2
+// and 3, where the neck opens into the sac, both at 0.01 px² and within 0.3 px of their
+// truth, sit +1.1 and −1.0 mm off their places, each refusing the other. Refused before,
+// observed at their truth now, and with them every main ring of both cases.
+TEST(PhantomCaseSpacing, AVeryCloseMainRingIsAllowedTwiceTheSlack) {
+  imaging::DetectionParams strict;
+  strict.very_close_fit_cost_px2 = -1.0;
+  for (const auto& [id, rings] : {std::pair{test::PhantomCaseId{"oblique", 45}, std::vector<std::size_t>{3}},
+                                  std::pair{test::PhantomCaseId{"oblique", 16, "limb-sized-iliac"}, std::vector<std::size_t>{2, 3}}}) {
+    SCOPED_TRACE(id.name());
+    const DetectedCase before(id, {}, strict), after(id);
+    for (const std::size_t i : rings) {
+      SCOPED_TRACE(i);
+      EXPECT_FALSE(before.obs[i].observed);
+      EXPECT_NE(before.obs[i].reason.find("off its place between"), std::string::npos) << before.obs[i].reason;
+      expect_observed_at_truth(after, i);
+    }
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_TRUE(after.obs[i].observed) << "stent " << i << ": " << after.obs[i].reason;
+  }
+}
+
 // A main ring under the legs' gates is trusted up to 0.4 px² (DetectionParams::
 // under_branch_max_ring_cost_px2; before session 14 only a close fit, ≤ 0.2 px²). With the
 // limb-sized iliac, bifurcated-20 seed 3's distal ring fits at 0.26 px² and oblique seed 3's
