@@ -261,11 +261,17 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   std::vector<std::vector<int>> ambiguous;
   const double reach_px = params.ring_reach_px + 0.5 * wire_px;
   std::vector<std::vector<int>> owned = assign_to_rings(map, fits, reach_px, params.ring_margin_px, grow, &ambiguous);
+  // Keeps the pixels close to a ring's model `curve` (fitted at `cost` px²): within 0.5 px +
+  // half a wire + twice the fit's rms distance of it.
+  auto cut_to_curve = [&](std::vector<int>& pixels, const std::vector<Vec2>& curve, double cost) {
+    const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, cost)));
+    const NearCurves model({&curve}, close_px);
+    std::erase_if(pixels, [&](int g) { return !model.within(Vec2(g % map.width, g / map.width), close_px); });
+  };
   // A main-body ring with another branch's rings over it (the legs' gates in its distal
   // rings) keeps only the wire pixels its model passes close to: the legs' fits there are
   // not trusted, and their proximal apices cross the main ring within the usual reach
-  // (measured: 5.1 % of a distal main ring's pixels on the legs' wire). Close = within
-  // 0.5 px + half a wire + twice the fit's rms distance of its model's wire.
+  // (measured: 5.1 % of a distal main ring's pixels on the legs' wire).
   // So does a trusted main ring that fits closely (its model gives its measures, and its
   // wire is where its model passes): where neighbours overlap in projection — a sac seen
   // foreshortened — the nearest model is not always the wire's own ring (oblique s27 ring 4:
@@ -274,9 +280,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
   for (std::size_t i = 0; i < fits.size(); ++i) {
     const bool close_and_trusted = status[i].empty() && measured_as_close(i);
     if (!fits[i].fitted || ctx.stents[i].branch != 0 || !(under_other_branch[i] || close_and_trusted)) continue;
-    const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
-    const NearCurves model({&fits[i].curve_px}, close_px);
-    std::erase_if(owned[i], [&](int g) { return !model.within(Vec2(g % map.width, g / map.width), close_px); });
+    cut_to_curve(owned[i], fits[i].curve_px, fits[i].cost);
   }
   std::vector<std::size_t> to_deform;
   for (std::size_t i = 0; i < regions.size(); ++i) {
@@ -346,11 +350,7 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
     // A leg's ring's wire, given to it for Stage 2, is the part near its deformed model: the
     // wire the assignment gave it beyond that is its touching neighbours' (measured: 5–11 %
     // of a leg ring's pixels another's without this cut).
-    if (r.leg_ring) {
-      const double close_px = std::min(reach_px, 0.5 + 0.5 * wire_px + 2.0 * std::sqrt(std::max(0.0, fits[i].cost)));
-      const NearCurves model({&r.deformed_curve_px}, close_px);
-      std::erase_if(r.pixels, [&](int g) { return !model.within(Vec2(g % map.width, g / map.width), close_px); });
-    }
+    if (r.leg_ring) cut_to_curve(r.pixels, r.deformed_curve_px, fits[i].cost);
   }
 }
 
@@ -501,7 +501,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       log::debug("measures: stent ", i, ": hull (", fixed(o.barycenter_px.x(), 2), " ", fixed(o.barycenter_px.y(), 2),
                  ") d_p ", fixed(o.proximal_diameter_px, 2), " d_d ", fixed(o.distal_diameter_px, 2), " px; model (",
                  fixed(r.center_px.x(), 2), " ", fixed(r.center_px.y(), 2), ") d_p ", fixed(model_dp, 2), " d_d ",
-                 fixed(model_dd, 2), " px", deformed || wider_than_unloaded ? cat("; deformed d_p ", fixed(deformed_dp, 2), " d_d ", fixed(deformed_dd, 2), " px; lumen ", fixed(2.0 * r.lumen_radius_mm * r.px_per_mm, 2), " px; unloaded ", fixed(ctx.stents[i].diameter_mm * r.px_per_mm, 2), " px") : std::string(),
+                 fixed(model_dd, 2), " px", deformed || wider_than_unloaded ? cat("; deformed d_p ", fixed(deformed_dp, 2), " d_d ", fixed(deformed_dd, 2), " px") : std::string(),
                  ": ", r.leg_ring ? "leg ring: deformed model, if it agrees" : r.model_fits ? "close fit" : spans ? "loose fit spanning its wire" : deformed ? "deformed model" : wider_than_unloaded ? "deformed model wider than the unloaded ring: model" : "hull");
     // The measures from a projected model wire (the fitted axis itself: the hull's thinnest
     // direction is flat-bottomed for a tilted ring's elliptic caps, a few degrees off).
