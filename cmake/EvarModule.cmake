@@ -52,17 +52,24 @@ set(EVAR_PHANTOM_SEEDS 1 2 3 4 5)
 # low-dose:35: a deformed model pulled onto a vertebra's edge, wider than the unloaded ring;
 # low-dose:44: two opposite markers of an edge-on ring predicted within a marker's diameter).
 # An entry preset:seed:patch is drawn with data/phantom/patches/<patch>.json over the preset
-# (`--params`) into <preset>-s<seed>-<patch> (limb-sized-iliac: oblique:4, the limb's iliac
-# rings observed through their chain; bifurcated-20:3, a loose ring its markers contradict;
-# oblique:3, a chain placed by its markers alone; bifurcated-20:30 and low-dose:19, markers
-# told apart by the ring fit's 3D pose; low-dose:27, a deformed model narrower than its rigid
-# one where the wire reaches beyond it; oblique:16, with oblique:45 as the presets draw it,
-# main rings fitted very closely on their truth ~1 mm off the device's spacing).
-set(EVAR_PHANTOM_EXTRA_CASES low-dose:18 bifurcated-20:18 fenestrated:18 fenestrated:24 fenestrated:21 low-dose:20
-    fenestrated:22 oblique:11 oblique:27 bifurcated-20:28 low-dose:31 fenestrated:31 oblique:14 tube:20 oblique:16
-    bifurcated-20:36 low-dose:35 low-dose:44 oblique:4:limb-sized-iliac bifurcated-20:3:limb-sized-iliac
-    oblique:3:limb-sized-iliac bifurcated-20:30:limb-sized-iliac low-dose:19:limb-sized-iliac
-    low-dose:27:limb-sized-iliac oblique:16:limb-sized-iliac oblique:45)
+# (`--params`) into <preset>-s<seed>-<patch>. narrow-iliac draws the bifurcated presets as they
+# were until session 15 (the limb 54–82 % wider than its iliac, docs/phantom.md): every
+# bifurcated-family case above was found on them, and so were the scenarios of seeds 1–5
+# that the tests name (bifurcated-20:1, :5, oblique:2, low-dose:2, :3, :5). Found on the
+# presets as they are now (then drawn with the patch limb-sized-iliac): oblique:4, the
+# limb's iliac rings observed through their chain; bifurcated-20:3, a loose ring its markers
+# contradict; oblique:3, a chain placed by its markers alone; bifurcated-20:30 and
+# low-dose:19, markers told apart by the ring fit's 3D pose; low-dose:27, a deformed model
+# narrower than its rigid one where the wire reaches beyond it; oblique:16, with oblique:45
+# on the narrow iliac, main rings fitted very closely on their truth ~1 mm off the device's
+# spacing.
+set(EVAR_PHANTOM_EXTRA_CASES low-dose:18:narrow-iliac bifurcated-20:18:narrow-iliac fenestrated:18 fenestrated:24
+    fenestrated:21 low-dose:20:narrow-iliac fenestrated:22 oblique:11:narrow-iliac oblique:27:narrow-iliac
+    bifurcated-20:28:narrow-iliac low-dose:31:narrow-iliac fenestrated:31 oblique:14:narrow-iliac tube:20
+    oblique:16:narrow-iliac bifurcated-20:36:narrow-iliac low-dose:35:narrow-iliac low-dose:44:narrow-iliac
+    oblique:45:narrow-iliac bifurcated-20:1:narrow-iliac bifurcated-20:5:narrow-iliac oblique:2:narrow-iliac
+    low-dose:2:narrow-iliac low-dose:3:narrow-iliac low-dose:5:narrow-iliac
+    bifurcated-20:30 low-dose:19 low-dose:27 oblique:16)
 
 # evar_add_phantom_case(preset seed [patch])
 function(evar_add_phantom_case preset seed)

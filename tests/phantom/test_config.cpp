@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "phantom/anatomy.hpp"
 #include "phantom/config.hpp"
 #include "../io/scratch_dir.hpp"  // evar::test::error_of
 
@@ -70,14 +71,13 @@ TEST(PhantomConfig, ParamsFilePatchesThePreset) {
   EXPECT_DOUBLE_EQ(c.anatomy.bifurcation_angle_deg, base.anatomy.bifurcation_angle_deg);
 }
 
-// data/phantom/patches/limb-sized-iliac.json: the bifurcated presets' ipsilateral limb ends in a
-// 20 mm ring, which the device's sizing (10–25 % oversizing) puts in a 15–18 mm iliac, not
-// the presets' 11–13 mm (67 % oversized). Only those two draws change.
-TEST(PhantomConfig, TheLimbSizedIliacPatchDrawsAnIliacTheLimbFits) {
-  const std::string patch = std::string(EVAR_DATA_DIR) + "/phantom/patches/limb-sized-iliac.json";
+// The bifurcated presets' ipsilateral limb ends in a 20 mm ring, which the device's sizing
+// (10–25 % oversizing) puts in a 15–18 mm iliac; until session 15 the presets drew it at
+// 11–13 mm (54–82 % oversized, the limb's rings interleaved: docs/phantom.md).
+TEST(PhantomConfig, TheBifurcatedPresetsDrawAnIliacTheLimbFits) {
   for (const char* name : {"bifurcated-20", "oblique", "low-dose"})
-    for (const int seed : {1, 2, 3, 4}) {
-      const PhantomConfig base = load_config(preset(name), "", seed), c = load_config(preset(name), patch, seed);
+    for (const int seed : {1, 2, 3, 4, 5, 6, 7, 8}) {
+      const PhantomConfig c = load_config(preset(name), "", seed);
       EXPECT_NO_THROW(validate(c.anatomy, name));
       EXPECT_GE(c.anatomy.right_iliac_diameter_mm, 15.0);
       EXPECT_LE(c.anatomy.right_iliac_diameter_mm, 18.0);
@@ -85,6 +85,22 @@ TEST(PhantomConfig, TheLimbSizedIliacPatchDrawsAnIliacTheLimbFits) {
       EXPECT_GE(oversize, 0.10) << name << " seed " << seed;
       EXPECT_LE(oversize, 0.34) << name << " seed " << seed;
       EXPECT_GE(c.anatomy.distal_aorta_diameter_mm, c.anatomy.right_iliac_diameter_mm);
+    }
+}
+
+// data/phantom/patches/narrow-iliac.json draws the bifurcated presets as they were until
+// session 15 (the regression cases found on them keep their situation): the right iliac at
+// 11–13 mm and the distal aorta as random_anatomy draws it (the key removed: a merge patch's
+// null), which is what the presets did not set then; no other draw changes.
+TEST(PhantomConfig, TheNarrowIliacPatchDrawsTheFormerPresets) {
+  const std::string patch = std::string(EVAR_DATA_DIR) + "/phantom/patches/narrow-iliac.json";
+  for (const char* name : {"bifurcated-20", "oblique", "low-dose"})
+    for (const int seed : {1, 2, 3, 4}) {
+      const PhantomConfig base = load_config(preset(name), "", seed), c = load_config(preset(name), patch, seed);
+      EXPECT_NO_THROW(validate(c.anatomy, name));
+      EXPECT_GE(c.anatomy.right_iliac_diameter_mm, 11.0);
+      EXPECT_LE(c.anatomy.right_iliac_diameter_mm, 13.0);
+      EXPECT_DOUBLE_EQ(c.anatomy.distal_aorta_diameter_mm, random_anatomy(seed).distal_aorta_diameter_mm);
       EXPECT_DOUBLE_EQ(c.anatomy.left_iliac_diameter_mm, base.anatomy.left_iliac_diameter_mm);
       EXPECT_DOUBLE_EQ(c.anatomy.neck_diameter_mm, base.anatomy.neck_diameter_mm);
       EXPECT_DOUBLE_EQ(c.view.carm.primary_angle_deg, base.view.carm.primary_angle_deg);

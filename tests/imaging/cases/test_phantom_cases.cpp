@@ -353,7 +353,7 @@ TEST_P(PhantomCaseDetection, EveryStentOfTheMainBranchIsObserved) {
 // of every observed stent). Told nothing of the markers, the detector must say the place is
 // ambiguous rather than take the wire's best.
 TEST(PhantomCaseMarkers, TheMarkersPlaceTheMainBodyWhereItsWireIsAmbiguous) {
-  const test::PhantomCaseId id{"low-dose", 2};
+  const test::PhantomCaseId id{"low-dose", 2, "narrow-iliac"};
   const DetectedCase with(id);
   const DetectedCase without(id, [](imaging::DetectionContext& ctx) {
     for (auto& st : ctx.stents) {
@@ -381,7 +381,7 @@ TEST(PhantomCaseMarkers, TheMarkersPlaceTheMainBodyWhereItsWireIsAmbiguous) {
 // (the failure this check catches: seeds 6 of bifurcated-20 and oblique, fits at
 // 0.13–0.16 px² 4.6–5.6 px off). Its neighbours stay observed.
 TEST(PhantomCaseSpacing, ARingOffItsPlaceBetweenItsNeighboursIsNotObserved) {
-  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const test::PhantomCaseId id{"bifurcated-20", 1, "narrow-iliac"};
   const DetectedCase told(id, [](imaging::DetectionContext& ctx) {
     ctx.stents[3].branch_center_mm += 1.2;
     ctx.stents[3].position_mm += 1.2;
@@ -451,14 +451,14 @@ TEST(PhantomCaseRefit, ARingThatSlidOntoItsNeighboursIsRefittedWhereTheyPutIt) {
 // the hysteresis' low threshold it fits closely (0.02 px²) and is observed at its truth:
 // within 1 px (measured 0.50 px) and 3 % on both diameters.
 TEST(PhantomCaseRefit, ARingWhoseFaintStrutsTheWireMapLostIsRefittedOnThem) {
-  expect_rescued_by({"oblique", 2}, &imaging::DetectionParams::refit_on_faint_wire, 3);
+  expect_rescued_by({"oblique", 2, "narrow-iliac"}, &imaging::DetectionParams::refit_on_faint_wire, 3);
 }
 
 // Bifurcated-20 seed 1's main ring 4 fits at 0.28 px², loosely: its hull gave the barycenter,
 // 1.39 px off (wire of the legs' fits and noise in it). Refitted where it is on the faint
 // wire it fits at 0.01 px² and its model gives the measures: within 1 px (measured 0.22 px).
 TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
-  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const test::PhantomCaseId id{"bifurcated-20", 1, "narrow-iliac"};
   const DetectedCase before = detected_without(
                          id, {&imaging::DetectionParams::tighten_loose_fits, &imaging::DetectionParams::deform_loose_fits}),
                      after(id);
@@ -475,7 +475,7 @@ TEST(PhantomCaseRefit, ALooseFitIsTightenedOnTheFaintWire) {
 // chain's line on 97 % at 0.27 px². Refused with the bound at the close fit's 0.2 (and at
 // the default), observed at its truth with it at 0.3 (measured 0.32 px, 0.4 %).
 TEST(PhantomCaseRefit, ARefitOnTheFaintWireIsTrustedWithinItsOwnCostBound) {
-  const test::PhantomCaseId id{"low-dose", 3};
+  const test::PhantomCaseId id{"low-dose", 3, "narrow-iliac"};
   imaging::DetectionParams strict, loose;
   strict.max_faint_refit_cost_px2 = strict.max_ring_cost_px2;
   loose.max_faint_refit_cost_px2 = 0.3;
@@ -493,7 +493,7 @@ TEST(PhantomCaseRefit, ARefitOnTheFaintWireIsTrustedWithinItsOwnCostBound) {
 // overrule the wire's choice up to 3 px² (ring_fit.cpp, kMarkersOverrulePx2): every observed
 // stent is then the right one and its markers are found.
 TEST(PhantomCasePlace, AChainTheWirePlacesASpacingOffIsPlacedByItsMarkers) {
-  const test::PhantomCaseId id{"low-dose", 18};
+  const test::PhantomCaseId id{"low-dose", 18, "narrow-iliac"};
   const CaseFigures f = evaluate(id);
   std::printf("%s\n", f.row.c_str());
   EXPECT_GT(f.observed, 0);
@@ -510,7 +510,7 @@ TEST(PhantomCasePlace, AChainTheWirePlacesASpacingOffIsPlacedByItsMarkers) {
 // within 3 px² and find theirs on blobs (4 of 4) only at the right one: the main body is
 // observed, every ring at its truth.
 TEST(PhantomCasePlace, TheMarkersFindTheRightPlaceBeyondTheAmbiguousOnes) {
-  const test::PhantomCaseId id{"bifurcated-20", 18};
+  const test::PhantomCaseId id{"bifurcated-20", 18, "narrow-iliac"};
   const DetectedCase dc(id);
   for (int i : {0, 1, 2, 3, 4, 5, 6}) expect_observed_at_truth(dc, static_cast<std::size_t>(i));
   const CaseFigures f = evaluate(id);
@@ -592,7 +592,7 @@ TEST(PhantomCaseMarkers, TwoMarkersOverlappingInOneBlobArePlacedByItsShape) {
 // share a blob: two far apart meet in projection only edge-on, where the pose's tilt error
 // parts them by more than a marker. No false marker then, and marker 1 found within 1 px.
 TEST(PhantomCaseMarkers, MarkersFarApartOnTheGraftDoNotShareABlob) {
-  const test::PhantomCaseId id{"low-dose", 44};
+  const test::PhantomCaseId id{"low-dose", 44, "narrow-iliac"};
   const CaseFigures f = evaluate(id);
   EXPECT_EQ(f.markers_false, 0);
   const DetectedCase dc(id);
@@ -612,7 +612,7 @@ TEST(PhantomCaseMarkers, MarkersFarApartOnTheGraftDoNotShareABlob) {
 // 0.3 of a spacing; there 4 of 4 markers lie on blobs, and the main body is placed by them:
 // 5 of its 7 rings observed, each within the 1 px and 3 % of its truth.
 TEST(PhantomCasePlace, APlaceTheMarkersFindAMillimetreOffTheWiresIsTakenMovedOntoThem) {
-  const test::PhantomCaseId id{"low-dose", 31};
+  const test::PhantomCaseId id{"low-dose", 31, "narrow-iliac"};
   const DetectedCase dc(id);
   int observed = 0;
   for (std::size_t i = 0; i < 7; ++i)
@@ -633,7 +633,7 @@ TEST(PhantomCasePlace, APlaceTheMarkersFindAMillimetreOffTheWiresIsTakenMovedOnt
 // there is taken (DetectionParams::stretched_markers): every marker of the observed stents
 // found within 1 px, none false.
 TEST(PhantomCaseMarkers, AMarkerAtAStrutsEndIsTakenWhereTheStentsOtherMarkersPlaceIt) {
-  const test::PhantomCaseId id{"bifurcated-20", 28};
+  const test::PhantomCaseId id{"bifurcated-20", 28, "narrow-iliac"};
   const DetectedCase without = detected_without(id, {&imaging::DetectionParams::stretched_markers});
   ASSERT_TRUE(without.obs[0].observed) << without.obs[0].reason;
   EXPECT_EQ(without.obs[0].markers_px.size(), 3u);
@@ -654,11 +654,11 @@ TEST(PhantomCaseMarkers, AMarkerAtAStrutsEndIsTakenWhereTheStentsOtherMarkersPla
 TEST(PhantomCaseRefit, ARefusedRingIsRefittedInPlaceOnTheFaintWireWhereNoNeighbourIsTrusted) {
   imaging::DetectionParams close_under_legs;
   close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
-  const Rescue r = expect_rescued_by({"low-dose", 20}, &imaging::DetectionParams::refit_refused_in_place, 4, close_under_legs);
+  const Rescue r = expect_rescued_by({"low-dose", 20, "narrow-iliac"}, &imaging::DetectionParams::refit_refused_in_place, 4, close_under_legs);
   for (std::size_t i = 0; i < r.before.obs.size(); ++i) EXPECT_FALSE(r.before.obs[i].observed) << "stent " << i << " observed without it";
   expect_observed_at_truth(r.after, 5);
   expect_observed_at_truth(r.after, 6);
-  const CaseFigures f = evaluate({"low-dose", 20});
+  const CaseFigures f = evaluate({"low-dose", 20, "narrow-iliac"});
   EXPECT_TRUE(f.wrong_place.empty()) << join(f.wrong_place);
   EXPECT_TRUE(f.misassigned.empty()) << join(f.misassigned);
 }
@@ -687,7 +687,7 @@ TEST(PhantomCaseRefit, ARingFittedOnPartOfItsStrutsOffTheMiddleTakesTheBetterFit
 // its first fit shows one minimum there, not two places on its wire: it is allowed twice the
 // slack, and observed at its truth; every main ring is observed.
 TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwiceTheSlack) {
-  const test::PhantomCaseId id{"oblique", 11};
+  const test::PhantomCaseId id{"oblique", 11, "narrow-iliac"};
   const DetectedCase dc(id);
   expect_observed_at_truth(dc, 3);
   for (std::size_t i = 0; i < 7; ++i) EXPECT_TRUE(dc.obs[i].observed) << "stent " << i << ": " << dc.obs[i].reason;
@@ -707,7 +707,7 @@ TEST(PhantomCaseSpacing, ARingWhoseRefitFromItsPlaceComesBackOntoItIsAllowedTwic
 // keeps only the wire its model passes close to. These nets hold without the refit by the
 // markers (next test), which now puts both rings where they are.
 TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNotObserved) {
-  const test::PhantomCaseId id{"oblique", 27};
+  const test::PhantomCaseId id{"oblique", 27, "narrow-iliac"};
   const DetectedCase dc =
       detected_without(id, {&imaging::DetectionParams::refit_by_markers, &imaging::DetectionParams::place_by_markers_alone});
   EXPECT_FALSE(dc.obs[0].observed);
@@ -725,7 +725,7 @@ TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsModelAndALooseRingAloneAreNot
 // neighbours: 0.07 px², 0.2 px off. Both within the 1 px and 3 %, and no stent of
 // the case observed nearer another's place or holding another's wire.
 TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsFitIsRefittedWhereTheyPutItAndItsLooseNeighbourFromIt) {
-  const test::PhantomCaseId id{"oblique", 27};
+  const test::PhantomCaseId id{"oblique", 27, "narrow-iliac"};
   const DetectedCase dc(id);
   expect_observed_at_truth(dc, 0);
   expect_observed_at_truth(dc, 1);
@@ -741,7 +741,7 @@ TEST(PhantomCaseMarkers, ARingWhoseMarkersLieOffItsFitIsRefittedWhereTheyPutItAn
 // onto its own wire, the model measures them within the 1 px and 3 % (measured 0.61
 // px and 0.54 %; 0.14 px and 0.78 %).
 TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedModel) {
-  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"tube", 4}, std::size_t{7}}, {test::PhantomCaseId{"low-dose", 2}, 1}}) {
+  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"tube", 4}, std::size_t{7}}, {test::PhantomCaseId{"low-dose", 2, "narrow-iliac"}, 1}}) {
     SCOPED_TRACE(id.name());
     const DetectedCase hull = detected_without(id, {&imaging::DetectionParams::deform_loose_fits}), deformed(id);
     ASSERT_TRUE(hull.obs[i].observed) << hull.obs[i].reason;
@@ -764,7 +764,7 @@ TEST(PhantomCaseMeasures, ALooseFitNotSpanningItsWireIsMeasuredByItsDeformedMode
 // max_deformed_over_unloaded): the rigid model measures it then, within the 1 px
 // and 3 % (measured 0.25 px and 0.8 %).
 TEST(PhantomCaseMeasures, ADeformedModelWiderThanTheUnloadedRingGivesWayToTheRigidModel) {
-  const test::PhantomCaseId id{"low-dose", 35};
+  const test::PhantomCaseId id{"low-dose", 35, "narrow-iliac"};
   imaging::DetectionParams unbounded;
   unbounded.max_deformed_over_unloaded = std::numeric_limits<double>::infinity();
   const DetectedCase before(id, {}, unbounded), after(id);
@@ -780,15 +780,15 @@ TEST(PhantomCaseMeasures, ADeformedModelWiderThanTheUnloadedRingGivesWayToTheRig
 // Main rings whose model lies on their wire all along (≤ 0.05 px²) are allowed twice the
 // spacing slack (DetectionParams::very_close_fit_cost_px2). Oblique seed 45 (an unseen seed
 // of session 11): ring 3, in the sac, fits at 0.00 px² 0.2 px from its truth, but −0.8 mm
-// off its place between rings 2 and 4. Oblique seed 16 with the limb-sized iliac: rings 2
+// off its place between rings 2 and 4. Oblique seed 16: rings 2
 // and 3, where the neck opens into the sac, both at 0.01 px² and within 0.3 px of their
 // truth, sit +1.1 and −1.0 mm off their places, each refusing the other. Refused before,
 // observed at their truth now, and with them every main ring of both cases.
 TEST(PhantomCaseSpacing, AVeryCloseMainRingIsAllowedTwiceTheSlack) {
   imaging::DetectionParams strict;
   strict.very_close_fit_cost_px2 = -1.0;
-  for (const auto& [id, rings] : {std::pair{test::PhantomCaseId{"oblique", 45}, std::vector<std::size_t>{3}},
-                                  std::pair{test::PhantomCaseId{"oblique", 16, "limb-sized-iliac"}, std::vector<std::size_t>{2, 3}}}) {
+  for (const auto& [id, rings] : {std::pair{test::PhantomCaseId{"oblique", 45, "narrow-iliac"}, std::vector<std::size_t>{3}},
+                                  std::pair{test::PhantomCaseId{"oblique", 16}, std::vector<std::size_t>{2, 3}}}) {
     SCOPED_TRACE(id.name());
     const DetectedCase before(id, {}, strict), after(id);
     for (const std::size_t i : rings) {
@@ -802,15 +802,15 @@ TEST(PhantomCaseSpacing, AVeryCloseMainRingIsAllowedTwiceTheSlack) {
 }
 
 // A main ring under the legs' gates is trusted up to 0.4 px² (DetectionParams::
-// under_branch_max_ring_cost_px2; before session 14 only a close fit, ≤ 0.2 px²). With the
-// limb-sized iliac, bifurcated-20 seed 3's distal ring fits at 0.26 px² and oblique seed 3's
+// under_branch_max_ring_cost_px2; before session 14 only a close fit, ≤ 0.2 px²).
+// Bifurcated-20 seed 3's distal ring fits at 0.26 px² and oblique seed 3's
 // at 0.38 px² (measured 0.49 and 0.44 px from their truth, end widths within 2.4 %): refused
 // before, now observed within the figures, and with them every main ring of both.
 TEST(PhantomCaseMeasures, AMainRingUnderTheLegsIsTrustedUpToTwiceTheCloseBound) {
   imaging::DetectionParams close_under_legs;
   close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
-  for (const test::PhantomCaseId id : {test::PhantomCaseId{"bifurcated-20", 3, "limb-sized-iliac"},
-                                       test::PhantomCaseId{"oblique", 3, "limb-sized-iliac"}}) {
+  for (const test::PhantomCaseId id : {test::PhantomCaseId{"bifurcated-20", 3},
+                                       test::PhantomCaseId{"oblique", 3}}) {
     SCOPED_TRACE(id.name());
     const DetectedCase before(id, {}, close_under_legs), after(id);
     EXPECT_FALSE(before.obs[6].observed);
@@ -820,14 +820,14 @@ TEST(PhantomCaseMeasures, AMainRingUnderTheLegsIsTrustedUpToTwiceTheCloseBound) 
   }
 }
 
-// Low-dose seed 27 with the limb-sized iliac: ring 2 (a flare, tilted) fits loosely and
+// Low-dose seed 27: ring 2 (a flare, tilted) fits loosely and
 // its rigid model is narrower than the hull of its wire at both ends (d_p 108.8 against
 // 115.5 px), so it is measured by its model deformed onto its wire — which came out
 // narrower still at the proximal end (104.6 px: 5.8 % narrow; the rigid model 2.0 %).
 // There the wire reaches beyond the rigid model, so the deformed model is held no narrower
 // than it (DetectionParams::deformed_no_narrower): within the figures.
 TEST(PhantomCaseMeasures, ADeformedModelIsNoNarrowerThanTheRigidOneWhereTheWireReachesBeyondIt) {
-  const test::PhantomCaseId id{"low-dose", 27, "limb-sized-iliac"};
+  const test::PhantomCaseId id{"low-dose", 27};
   const DetectedCase before = detected_without(id, {&imaging::DetectionParams::deformed_no_narrower}), after(id);
   const std::size_t i = 2;
   ASSERT_TRUE(before.obs[i].observed) << before.obs[i].reason;
@@ -867,7 +867,7 @@ TEST(PhantomCaseMeasures, AConedRingInItsNeckIsFittedWithEachRowBoundedByItsOwnL
 TEST(PhantomCaseRefit, ALooseRingWhereTheLumenChangesIsObservedOnceItsRowsAreBoundedApart) {
   imaging::DetectionParams close_under_legs;
   close_under_legs.under_branch_max_ring_cost_px2 = close_under_legs.max_ring_cost_px2;
-  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"oblique", 16}, std::size_t{2}}, {test::PhantomCaseId{"bifurcated-20", 36}, 6}}) {
+  for (const auto& [id, i] : {std::pair{test::PhantomCaseId{"oblique", 16, "narrow-iliac"}, std::size_t{2}}, {test::PhantomCaseId{"bifurcated-20", 36, "narrow-iliac"}, 6}}) {
     SCOPED_TRACE(id.name());
     const Rescue r = expect_rescued_by(id, &imaging::DetectionParams::coned_fits, i, close_under_legs);
     const CaseFigures f = evaluate(id);
@@ -882,7 +882,7 @@ TEST(PhantomCaseRefit, ALooseRingWhereTheLumenChangesIsObservedOnceItsRowsAreBou
 // included, it fits at 0.18 px² and is observed at its truth: within 1 px (measured 0.1 px)
 // and 3 % on both diameters (1.0 %).
 TEST(PhantomCaseRefit, AMainRingUnderTheLegsIsRefittedOnTheWireTheirUntrustedFitsHold) {
-  const DetectedCase dc(test::PhantomCaseId{"low-dose", 5});
+  const DetectedCase dc(test::PhantomCaseId{"low-dose", 5, "narrow-iliac"});
   expect_observed_at_truth(dc, 5);
 }
 
@@ -892,7 +892,7 @@ TEST(PhantomCaseRefit, AMainRingUnderTheLegsIsRefittedOnTheWireTheirUntrustedFit
 // closely on the faint wire and is observed at its truth: within 1 px (measured 0.5 px) and
 // 3 % on both diameters (0.6 %).
 TEST(PhantomCaseRefit, ARingBeyondItsLastNeighbourIsRefittedBesideTheChainsLine) {
-  expect_rescued_by({"bifurcated-20", 5}, &imaging::DetectionParams::refit_beside_chain, 6);
+  expect_rescued_by({"bifurcated-20", 5, "narrow-iliac"}, &imaging::DetectionParams::refit_beside_chain, 6);
 }
 
 // Oblique seed 14's ring 2, foreshortened over rings 1 and 3 in the sac, fits at 0.03 px²
@@ -903,7 +903,7 @@ TEST(PhantomCaseRefit, ARingBeyondItsLastNeighbourIsRefittedBesideTheChainsLine)
 // — and its wire cut to its model: within the 1 px and 3 % (measured 0.78 px and
 // 0.3 %), every main ring of the case observed, none holding another's wire.
 TEST(PhantomCaseRefit, AVeryCloseFitOverItsNeighboursInASacIsTrustedAndMeasuredByItsModel) {
-  const test::PhantomCaseId id{"oblique", 14};
+  const test::PhantomCaseId id{"oblique", 14, "narrow-iliac"};
   imaging::DetectionParams off;
   off.overlap_close_fit_cost_px2 = 0.0;
   const DetectedCase before(id, {}, off), after(id);
@@ -920,7 +920,7 @@ TEST(PhantomCaseRefit, AVeryCloseFitOverItsNeighboursInASacIsTrustedAndMeasuredB
 
 // The ring fit runs on 2 threads: the answer must not depend on them.
 TEST(PhantomCaseDeterminism, TheSameViewGivesTheSameObservations) {
-  const test::PhantomCaseId id{"bifurcated-20", 1};
+  const test::PhantomCaseId id{"bifurcated-20", 1, "narrow-iliac"};
   const DetectedCase a(id), b(id);
   ASSERT_EQ(a.obs.size(), b.obs.size());
   for (std::size_t i = 0; i < a.obs.size(); ++i) {
@@ -943,7 +943,7 @@ INSTANTIATE_TEST_SUITE_P(PhantomCases, PhantomCaseDetection, ::testing::ValuesIn
 // model deformed onto its wire, within the 1 px and 3 % (measured 0.85 px, 1.7 %).
 // The rings sewn beside the gate (7–11) and the gate's own (16–19) are not observed.
 TEST(PhantomCaseLegs, ALegsRingItsChainVouchesForIsObservedAndTheTrunksAreNot) {
-  const DetectedCase c(test::PhantomCaseId{"bifurcated-20", 1});
+  const DetectedCase c(test::PhantomCaseId{"bifurcated-20", 1, "narrow-iliac"});
   ASSERT_TRUE(c.obs[13].observed) << c.obs[13].reason;
   EXPECT_EQ(c.obs[13].measured_by, imaging::Measures::deformed_model);
   expect_observed_at_truth(c, 13);
@@ -958,7 +958,7 @@ TEST(PhantomCaseLegs, ALegsRingItsChainVouchesForIsObservedAndTheTrunksAreNot) {
 // disagree (d_p 43.5 against 42.2 px: DetectionParams::leg_measure_agreement): it is
 // refused, where without that check it was observed off.
 TEST(PhantomCaseLegs, ALegsRingWhoseRigidAndDeformedMeasuresDisagreeIsNotObserved) {
-  const test::PhantomCaseId id{"bifurcated-20", 18};
+  const test::PhantomCaseId id{"bifurcated-20", 18, "narrow-iliac"};
   imaging::DetectionParams unchecked;
   unchecked.leg_measure_agreement = unchecked.leg_center_agreement_px = std::numeric_limits<double>::infinity();
   const DetectedCase before(id, {}, unchecked), after(id);
@@ -978,7 +978,7 @@ TEST(PhantomCaseLegs, ALegsRingWhoseRigidAndDeformedMeasuresDisagreeIsNotObserve
 // 4 are (DetectionParams::place_by_markers_alone), and rings 0 and 1 are fitted there from
 // the start — observed within the figures even without the refit by the markers.
 TEST(PhantomCasePlace, AChainNoWirePlaceHoldsIsPlacedByItsMarkersAlone) {
-  const test::PhantomCaseId id{"oblique", 27};
+  const test::PhantomCaseId id{"oblique", 27, "narrow-iliac"};
   const DetectedCase alone = detected_without(id, {&imaging::DetectionParams::refit_by_markers});
   for (const std::size_t i : {0, 1}) {
     SCOPED_TRACE(i);
@@ -987,15 +987,15 @@ TEST(PhantomCasePlace, AChainNoWirePlaceHoldsIsPlacedByItsMarkersAlone) {
 }
 
 // Which blob is which marker, from the ring fit's 3D pose (DetectionParams::
-// markers_from_ring_pose). Bifurcated-20 seed 30 with the limb-sized iliac: ring 0 fits
+// markers_from_ring_pose). Bifurcated-20 seed 30: ring 0 fits
 // closely (0.09 px²), its four markers all on blobs, two of them 16 px apart; the 2D pose's
 // weak perspective, its twist searched anew, gave those two the wrong blobs (2 of 4 found).
-// Low-dose seed 19 with the limb-sized iliac: it gave one of ring 0's markers a wire
+// Low-dose seed 19: it gave one of ring 0's markers a wire
 // crossing 11.9 px from it (a false marker) beside the right blob. With the fit's own pose
 // (full perspective, the twist known up to the ring's 2π/peaks) both are right.
 TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
   {
-    const test::PhantomCaseId id{"bifurcated-20", 30, "limb-sized-iliac"};
+    const test::PhantomCaseId id{"bifurcated-20", 30};
     const DetectedCase without = detected_without(id, {&imaging::DetectionParams::markers_from_ring_pose}), with(id);
     const CaseFigures before = evaluate(id, without), after = evaluate(id, with);
     ASSERT_TRUE(with.obs[0].observed) << with.obs[0].reason;
@@ -1005,7 +1005,7 @@ TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
     EXPECT_EQ(after.markers_false, 0);
   }
   {
-    const test::PhantomCaseId id{"low-dose", 19, "limb-sized-iliac"};
+    const test::PhantomCaseId id{"low-dose", 19};
     const DetectedCase without = detected_without(id, {&imaging::DetectionParams::markers_from_ring_pose}), with(id);
     const CaseFigures before = evaluate(id, without), after = evaluate(id, with);
     EXPECT_EQ(before.markers_false, 1);
@@ -1014,13 +1014,13 @@ TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
   }
 }
 
-// The limb sized to its iliac (data/phantom/patches/limb-sized-iliac.json; docs/phantom.md):
+// The limb sized to its iliac (the bifurcated presets since session 15; docs/phantom.md):
 // oblique seed 4's ipsilateral rings 11–13 and 15 are observed through their leg's chain, each
 // measured by its deformed model within the figures (measured ≤ 0.3 px, ≤ 2.2 %);
 // ring 14 fits too loosely for a leg's ring and says so; the trunk's rings (7–10 beside the
 // gate, the gate's 16–19) are not observed.
 TEST(PhantomCaseLegs, WithTheLimbSizedToItsIliacTheLimbsRingsAreObservedThroughTheirChain) {
-  const DetectedCase c(test::PhantomCaseId{"oblique", 4, "limb-sized-iliac"});
+  const DetectedCase c(test::PhantomCaseId{"oblique", 4});
   for (const std::size_t i : {11, 12, 13, 15}) {
     SCOPED_TRACE(i);
     EXPECT_EQ(c.obs[i].measured_by, imaging::Measures::deformed_model);
@@ -1034,23 +1034,23 @@ TEST(PhantomCaseLegs, WithTheLimbSizedToItsIliacTheLimbsRingsAreObservedThroughT
   }
 }
 
-// Bifurcated-20 seed 3 with the limb-sized iliac: ring 0 fits loosely (0.32 px²) 7 px off its
+// Bifurcated-20 seed 3: ring 0 fits loosely (0.32 px²) 7 px off its
 // truth, its 4 markers 6.7 px off that fit, and its refit where they put it fits at 0.85 px²:
 // it is refused for its markers ("its 4 markers lie ..."), and the refits between its
 // neighbours place it (measured 0.1 px off, d_p 0.1 %).
 TEST(PhantomCaseMarkers, ALooseRingItsMarkersContradictIsRefusedAndPlacedByItsNeighbours) {
-  const test::PhantomCaseId id{"bifurcated-20", 3, "limb-sized-iliac"};
+  const test::PhantomCaseId id{"bifurcated-20", 3};
   const DetectedCase alone = detected_without(id, {&imaging::DetectionParams::refit_between_neighbours}), c(id);
   EXPECT_FALSE(alone.obs[0].observed);
   EXPECT_NE(alone.obs[0].reason.find("markers lie"), std::string::npos) << alone.obs[0].reason;
   expect_observed_at_truth(c, 0);
 }
 
-// Oblique seed 3 with the limb-sized iliac: the wire's best places for the main body lie
+// Oblique seed 3: the wire's best places for the main body lie
 // 80–90 mm down the line, over the limb's wire, none with ring 0's markers on blobs; placed by
 // its markers alone, rings 0–2 are observed within the figures (without: no main ring).
 TEST(PhantomCasePlace, AChainTheWirePlacesOverTheLimbIsPlacedByItsMarkersAlone) {
-  const test::PhantomCaseId id{"oblique", 3, "limb-sized-iliac"};
+  const test::PhantomCaseId id{"oblique", 3};
   const DetectedCase without = detected_without(id, {&imaging::DetectionParams::place_by_markers_alone}), c(id);
   for (const std::size_t i : {0, 1, 2}) {
     SCOPED_TRACE(i);
