@@ -167,10 +167,18 @@ struct DetectionParams {
   /// ... each this far (mm) at most from the device's spacing to the next: a ring off by a
   /// whole index is a spacing (7.5–8.5 mm) off, or on the same wire as its neighbour ...
   double leg_chain_slack_mm = 2.0;
-  /// ... none of them sewn within this (mm) of the other legs' rings along the branches (the
-  /// legs' proximal rings lie side by side in the aorta: there a fit may lie on the other
-  /// leg's wire, and the other leg's fits are not trusted to say where it is) ...
-  double leg_beside_slack_mm = 2.0;
+  /// ... none of them sewn beside the other legs' rings along the branches — more than this
+  /// fraction of its sewn height within their reach (the legs' proximal rings lie side by
+  /// side in the aorta: there a fit may lie on the other leg's wire, and the other leg's fits
+  /// are not trusted to say where it is). A ring sewn mostly beyond their end is left to the
+  /// image checks (no other branch's ring over it, the chain's spacing): on bifurcated-28-20
+  /// the ipsilateral ring 10, 3.0 of its 7.0 mm beside the gate's last ring. Measured in
+  /// session 15 against the former whole-ring rule (a ring within 2 mm of their reach
+  /// beside): on the 240 phantom cases of seeds 1–48, 10 more ring 10s observed, 0.00–0.32 px
+  /// and −0.4 … +1.2 % off their truth, no other row changed; with the former presets' narrow
+  /// iliac (patches/narrow-iliac.json) one more on the 240 (bifurcated-20 s33: 1.17 px, within
+  /// 1.1 %; its case's mean 0.27 px), no other row changed.
+  double leg_beside_max_fraction = 0.5;
   /// ... and beyond the last fit at most this fraction (of the wire in that ring's own band)
   /// of wire no fitted model explains (a chain fitted a ring short of the leg's end).
   double leg_end_unexplained_max = 0.25;

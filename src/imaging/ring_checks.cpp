@@ -555,7 +555,9 @@ std::vector<std::string> vouch_leg_rings(const WireMap& map, const DetectionCont
           others_end_mm = std::max(others_end_mm, branch_position_mm(ctx.stents[static_cast<std::size_t>(s)]) +
                                                       0.5 * ctx.stents[static_cast<std::size_t>(s)].height_mm);
     auto start_mm = [&](std::size_t i) { return branch_position_mm(ctx.stents[i]) - 0.5 * ctx.stents[i].height_mm; };
-    auto sewn_beside = [&](std::size_t i) { return start_mm(i) < others_end_mm + params.leg_beside_slack_mm; };
+    auto sewn_beside = [&](std::size_t i) {
+      return others_end_mm - start_mm(i) > params.leg_beside_max_fraction * ctx.stents[i].height_mm;
+    };
     // The run from the leg's last ring, and what ended it.
     std::vector<std::size_t> run;
     std::string ended;

@@ -941,7 +941,8 @@ INSTANTIATE_TEST_SUITE_P(PhantomCases, PhantomCaseDetection, ::testing::ValuesIn
 // ring 13 lies in the iliac, past the contralateral gate, its leg's fits from the leg's end
 // at the device's spacing (ring_checks.hpp vouch_leg_rings): observed and measured by its
 // model deformed onto its wire, within the 1 px and 3 % (measured 0.85 px, 1.7 %).
-// The rings sewn beside the gate (7–11) and the gate's own (16–19) are not observed.
+// Its rings 7–11 (beside the gate, or with its wire over them) and the gate's own (16–19)
+// are not observed.
 TEST(PhantomCaseLegs, ALegsRingItsChainVouchesForIsObservedAndTheTrunksAreNot) {
   const DetectedCase c(test::PhantomCaseId{"bifurcated-20", 1, "narrow-iliac"});
   ASSERT_TRUE(c.obs[13].observed) << c.obs[13].reason;
@@ -1017,8 +1018,9 @@ TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
 // The limb sized to its iliac (the bifurcated presets since session 15; docs/phantom.md):
 // oblique seed 4's ipsilateral rings 11–13 and 15 are observed through their leg's chain, each
 // measured by its deformed model within the figures (measured ≤ 0.3 px, ≤ 2.2 %);
-// ring 14 fits too loosely for a leg's ring and says so; the trunk's rings (7–10 beside the
-// gate, the gate's 16–19) are not observed.
+// ring 14 fits too loosely for a leg's ring and says so; ring 10, sewn mostly beyond the gate,
+// has the gate's wire over it in the image; the trunk's rings (7–9 beside the gate, the
+// gate's 16–19) are not observed.
 TEST(PhantomCaseLegs, WithTheLimbSizedToItsIliacTheLimbsRingsAreObservedThroughTheirChain) {
   const DetectedCase c(test::PhantomCaseId{"oblique", 4});
   for (const std::size_t i : {11, 12, 13, 15}) {
@@ -1028,9 +1030,30 @@ TEST(PhantomCaseLegs, WithTheLimbSizedToItsIliacTheLimbsRingsAreObservedThroughT
   }
   EXPECT_FALSE(c.obs[14].observed);
   EXPECT_NE(c.obs[14].reason.find("leg's ring"), std::string::npos) << c.obs[14].reason;
-  for (const std::size_t i : {7, 8, 9, 10, 16, 17, 18, 19}) {
+  EXPECT_FALSE(c.obs[10].observed);
+  EXPECT_NE(c.obs[10].reason.find("other branches' rings lie over it"), std::string::npos) << c.obs[10].reason;
+  for (const std::size_t i : {7, 8, 9, 16, 17, 18, 19}) {
     EXPECT_FALSE(c.obs[i].observed) << i;
     EXPECT_NE(c.obs[i].reason.find("sewn beside the other legs"), std::string::npos) << i << ": " << c.obs[i].reason;
+  }
+}
+
+// A leg's ring sewn mostly beyond the other legs' end (DetectionParams::leg_beside_max_fraction):
+// the ipsilateral ring 10 has 3.0 of its 7.0 mm sewn beside the contralateral gate's last
+// ring. Where the gate's wire is not over it in the image, its leg's chain vouches for it as
+// for rings 11–15: on bifurcated-20 and oblique seed 5 (measured 0.10 and 0.14 px, ≤ 0.6 %
+// off their truth). Counted as beside it, as until session 15, it is not observed.
+TEST(PhantomCaseLegs, ALegsRingSewnMostlyBeyondTheOtherLegsEndIsObservedThroughItsChain) {
+  imaging::DetectionParams whole_ring;
+  whole_ring.leg_beside_max_fraction = 0.0;
+  for (const test::PhantomCaseId id : {test::PhantomCaseId{"bifurcated-20", 5}, test::PhantomCaseId{"oblique", 5}}) {
+    SCOPED_TRACE(id.name());
+    const DetectedCase before(id, {}, whole_ring), after(id);
+    EXPECT_FALSE(before.obs[10].observed);
+    EXPECT_NE(before.obs[10].reason.find("sewn beside the other legs"), std::string::npos) << before.obs[10].reason;
+    EXPECT_EQ(after.obs[10].measured_by, imaging::Measures::deformed_model);
+    expect_observed_at_truth(after, 10);
+    for (const std::size_t i : {7, 8, 9, 16, 17, 18, 19}) EXPECT_FALSE(after.obs[i].observed) << i;
   }
 }
 
