@@ -47,7 +47,16 @@ void write_debug_image(const std::string& path, const Image2D& view, const Detec
       cv::line(img, fx(path.points_px[i]), fx(path.points_px[i + 1]), cv::Scalar(0, 160, 0), 1, cv::LINE_AA, kShift);
 
   for (const auto& o : observations) {
-    if (!o.observed) continue;
+    if (!o.observed) {
+      // A stent not observed whose marker was found (a leg's end ring): the marker as a
+      // smaller circle, and the stent's index with a "?" beside it.
+      for (const Vec2& m : o.markers_px) {
+        cv::circle(img, fx(m), 3 << kShift, cv::Scalar(0, 255, 255), 1, cv::LINE_AA, kShift);
+        cv::putText(img, std::to_string(o.stent_index) + "?", pt(m + Vec2(5, -5)), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                    cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+      }
+      continue;
+    }
     const cv::Scalar c = colour(o.stent_index);
     for (const Vec2& p : o.wire_pixels_px) {
       auto& px = img.at<cv::Vec3b>(static_cast<int>(p.y()), static_cast<int>(p.x()));

@@ -305,6 +305,19 @@ struct DetectionParams {
   /// and the ring's pose is the start's (centerline axis, lumen radius), ≲ 1 mm off along
   /// the axis; far below the ≥ 7 mm a whole spacing moves them.
   double marker_anchor_mm = 2.5;
+  /// A leg's end ring that is not observed keeps the one marker the device puts on it (the
+  /// contralateral gate's end ring of bifurcated-28-20, the clinical landmark for its
+  /// cannulation): the strongest blob no observed stent took, among the device's marker count
+  /// of strongest blobs, within the ring's radius + height of its ring fit. The stent stays
+  /// not observed (StentObservation::markers_px without a barycenter).
+  bool markers_of_unobserved_leg_ends = true;
+  /// ... and not farther back (proximal) along the fit's axis than this many ring heights
+  /// from the fit's centre: the marker is sewn at the ring's distal apices (h/2 distal of its
+  /// centre), and the chain scan's fits of that ring are about a ring height off at worst
+  /// (measured in session 15 on the 480 phantom cases: the 281 right markers −6.1 … +10.9 mm
+  /// along the axis; the one blob that was not the marker, a wire crossing at low dose where
+  /// the marker was too faint for a blob, −12.3 mm).
+  double leg_end_marker_back_heights = 1.5;
   double min_ring_on_wire_for_center = 0.9;
 };
 
@@ -341,7 +354,7 @@ struct StentObservation {
   /// pixels' hull, the method's definition).
   std::vector<Vec2> model_wire_px;
   Measures measured_by = Measures::hull;
-  std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it
+  std::vector<Vec2> markers_px;       ///< sub-pixel marker centres assigned to it (also to a leg's end ring not observed: DetectionParams::markers_of_unobserved_leg_ends)
   /// For each of markers_px, the index of the expected marker it was matched to
   /// (ExpectedStent::marker_positions_mm), or −1 when only the count was known.
   std::vector<int> marker_indices;

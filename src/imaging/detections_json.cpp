@@ -43,6 +43,11 @@ void write_detections_json(const std::string& path, const std::string& image, in
     s["status"] = o.observed ? "observed" : "not observed";
     if (!o.observed) {
       s["reason"] = o.reason;
+      // A leg's end ring not observed may still have its marker (a landmark, no measures).
+      if (!o.markers_px.empty()) {
+        s["markers_px"] = vecs(o.markers_px);
+        s["marker_indices"] = o.marker_indices;
+      }
     } else {
       s["barycenter_px"] = vec(o.barycenter_px);
       s["axis_px"] = vec(o.axis_direction_px);

@@ -16,7 +16,10 @@
 // device puts on the stent (written for every stent, observed or not); measured_by: what
 // gave the barycenter, hull and diameters (StentObservation::measured_by; added in session
 // 7, an optional key that version-1 readers may ignore: the hull is the method's definition,
-// a ring model's centre is the projected wire centroid Stage 1 back-projects).
+// a ring model's centre is the projected wire centroid Stage 1 back-projects). Since
+// session 15 a stent "not observed" may carry "markers_px" and "marker_indices" too: a leg's
+// end ring whose marker was found (DetectionParams::markers_of_unobserved_leg_ends), a
+// landmark without measures — optional keys, version 1 unchanged.
 #include <string>
 #include <vector>
 

@@ -538,3 +538,24 @@ TEST(DetectionsJson, WritesEveryStentWithItsStatusAndWhatMeasuredIt) {
   EXPECT_EQ(j["stents"][2].at("markers_expected"), 2);
   std::filesystem::remove(path);
 }
+
+// A stent not observed keeps its found markers (a leg's end ring's marker: a landmark
+// without measures), and writes no geometry.
+TEST(DetectionsJson, AStentNotObservedWritesItsMarkersOnly) {
+  std::vector<imaging::StentObservation> obs(1);
+  obs[0].reason = "it is sewn beside the other legs' rings";
+  obs[0].markers_px = {Vec2(478.8, 491.8)};
+  obs[0].marker_indices = {0};
+  obs[0].markers_expected = 1;
+  const std::string path = (std::filesystem::temp_directory_path() / "evar_detections_marker_test.json").string();
+  imaging::write_detections_json(path, "view0.png", 768, 768, obs);
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& s = j.at("stents").at(0);
+  EXPECT_EQ(s.at("status"), "not observed");
+  EXPECT_DOUBLE_EQ(s.at("markers_px")[0][0].get<double>(), 478.8);
+  EXPECT_EQ(s.at("marker_indices")[0], 0);
+  EXPECT_FALSE(s.contains("barycenter_px"));
+  EXPECT_FALSE(s.contains("hull_px"));
+  std::filesystem::remove(path);
+}

@@ -297,8 +297,9 @@ TEST_P(PhantomCaseDetection, ObservedStentsAreTheRightOnesAndTheOthersSayWhy) {
 }
 
 // The issue's accuracy figures on the observed stents: barycenter within 1 px on average,
-// apparent diameters within 3 %, ≥ 95 % of the markers of the observed stents within 1 px
-// (markers of a stent reported not observed have no hull to be assigned to). On low-dose
+// apparent diameters within 3 %; and ≥ 95 % of the device's markers within 1 px — all of
+// them, since session 15 the contralateral gate's too, whose stent is not observed
+// (DetectionParams::markers_of_unobserved_leg_ends). On low-dose
 // the issue asks for the same figures to be reported (the row printed here and in
 // docs/imaging.md) — with 150 photons/px the wire map loses whole struts. Since session 7
 // (the loose fits measured by their deformed model) the barycenter and diameter figures
@@ -312,6 +313,7 @@ TEST_P(PhantomCaseDetection, ObservedStentsMeetTheIssueAccuracy) {
   EXPECT_TRUE(f.diameter_off.empty()) << join(f.diameter_off);
   if (GetParam().preset == "low-dose") GTEST_SKIP() << "low-dose: marker figures reported, not asserted: " << f.row;
   if (f.markers_on_observed > 0) EXPECT_GE(f.markers_found_on_observed, 0.95 * f.markers_on_observed);
+  EXPECT_GE(f.markers_found, 0.95 * f.markers);
 }
 
 // Every stent found (the issue's first figure). On low-dose (150 photons/px) the issue asks
@@ -1012,6 +1014,28 @@ TEST(PhantomCaseMarkers, TheFittedRingsPoseSaysWhichBlobIsWhichMarker) {
     EXPECT_EQ(before.markers_false, 1);
     EXPECT_EQ(after.markers_false, 0);
     EXPECT_GT(after.markers_found, before.markers_found);
+  }
+}
+
+// The contralateral gate's end ring (stent 19) carries a marker, the landmark its cannulation
+// is aimed at. The ring is not observed (it sits beside the ipsilateral leg's rings), but its
+// marker's blob is found (DetectionParams::markers_of_unobserved_leg_ends): on the three
+// bifurcated presets at seed 1 every marker of the device is then found within 1 px, none
+// false, and stent 19 stays not observed, with its reason.
+TEST(PhantomCaseMarkers, ALegsEndRingNotObservedKeepsItsMarker) {
+  for (const char* preset : {"bifurcated-20", "oblique", "low-dose"}) {
+    const test::PhantomCaseId id{preset, 1};
+    SCOPED_TRACE(id.name());
+    const DetectedCase without = detected_without(id, {&imaging::DetectionParams::markers_of_unobserved_leg_ends}), with(id);
+    const CaseFigures before = evaluate(id, without), after = evaluate(id, with);
+    EXPECT_FALSE(with.obs[19].observed);
+    EXPECT_FALSE(with.obs[19].reason.empty());
+    EXPECT_TRUE(without.obs[19].markers_px.empty());
+    ASSERT_EQ(with.obs[19].markers_px.size(), 1u);
+    EXPECT_EQ(with.obs[19].marker_indices, std::vector<int>{0});
+    EXPECT_EQ(after.markers_found, before.markers_found + 1);
+    EXPECT_EQ(after.markers_found, after.markers);
+    EXPECT_EQ(after.markers_false, 0);
   }
 }
 
