@@ -310,7 +310,6 @@ void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const
       // Where its fit put it, for the marker of a leg's end (markers_of_unobserved_leg_ends).
       r.center_px = f.center_px;
       r.px_per_mm = f.px_per_mm;
-      r.marker_candidates_px = f.marker_candidates_px;
       r.axis_prior_px = f.axis_px;
       continue;
     }
