@@ -162,6 +162,37 @@ void assign_markers_by_hull(const std::vector<Vec2>& markers, double reach_px, s
   }
 }
 
+// A leg's end ring that is not observed but carries the device's one marker there (the
+// contralateral gate's end ring) is given the strongest blob left (`used` unset) within its
+// reach of its ring fit and not too far back along its axis — one of the `strongest` first
+// blobs, so a marker, not a wire crossing — and stays not observed: the marker is a landmark
+// of that ring, its wire is not measured (DetectionParams::markers_of_unobserved_leg_ends).
+void assign_leg_end_markers(const DetectionContext& ctx, const DetectionParams& params, const std::vector<StentRegion>& regions,
+                            const std::vector<Vec2>& blobs, std::size_t strongest, std::vector<char>& used,
+                            std::vector<StentObservation>& obs) {
+  for (std::size_t bi = 1; bi < ctx.branches.size(); ++bi) {
+    if (ctx.branches[bi].stents.empty()) continue;
+    const std::size_t i = static_cast<std::size_t>(ctx.branches[bi].stents.back());
+    const ExpectedStent& st = ctx.stents[i];
+    const StentRegion& r = regions[i];
+    if (obs[i].observed || st.marker_positions_mm.size() != 1 || !(r.px_per_mm > 0.0)) continue;
+    const double reach_px = (0.5 * st.diameter_mm + st.height_mm) * r.px_per_mm;
+    const double back_px = params.leg_end_marker_back_heights * st.height_mm * r.px_per_mm;
+    for (std::size_t k = 0; k < strongest; ++k) {  // strongest first
+      const Vec2 d = blobs[k] - r.center_px;
+      const double along_px = d.dot(r.axis_prior_px);
+      if (used[k] || d.norm() > reach_px || along_px < -back_px) continue;
+      obs[i].markers_px.push_back(blobs[k]);
+      obs[i].marker_indices.push_back(0);
+      used[k] = 1;
+      log::debug("detect_stents: stent ", i, " (not observed): its marker at (", fixed(blobs[k].x(), 2), " ",
+                 fixed(blobs[k].y(), 2), "), ", fixed(d.norm(), 1), " px from its ring fit, ",
+                 fixed(along_px / r.px_per_mm, 1), " mm along its axis");
+      break;
+    }
+  }
+}
+
 // Replaces each region by the wire its fitted ring model explains (ring_fit.hpp), with the
 // fit's pose as prior; a ring whose model does not sit on the wire gets the reason instead.
 void refine_with_ring_fit(const WireMap& map, const DetectionContext& ctx, const DetectionParams& params,
@@ -597,32 +628,7 @@ std::vector<StentObservation> detect_stents(const Image2D& view, const Detection
       o.marker_indices.push_back(a.marker);
       if (a.blob >= 0) used[static_cast<std::size_t>(a.blob)] = 1;
     }
-    // A leg's ring that is not observed but carries the device's one marker there (the
-    // contralateral gate's end ring) is given the strongest blob left within its reach of
-    // its ring fit — one of the `expected` strongest, so a marker, not a wire crossing — and
-    // stays not observed: the marker is a landmark of that ring, its wire is not measured
-    // (DetectionParams::markers_of_unobserved_leg_ends).
-    if (params.markers_of_unobserved_leg_ends)
-      for (std::size_t bi = 1; bi < ctx.branches.size(); ++bi) {
-        if (ctx.branches[bi].stents.empty()) continue;
-        const std::size_t i = static_cast<std::size_t>(ctx.branches[bi].stents.back());
-        const ExpectedStent& st = ctx.stents[i];
-        const StentRegion& r = regions[i];
-        if (obs[i].observed || st.marker_positions_mm.size() != 1 || !(r.px_per_mm > 0.0)) continue;
-        const Vec2 c = r.center_px, a = r.axis_prior_px;
-        const double reach_px = (0.5 * st.diameter_mm + st.height_mm) * r.px_per_mm;
-        const double back_px = params.leg_end_marker_back_heights * st.height_mm * r.px_per_mm;
-        for (std::size_t k = 0; k < clearing; ++k)  // strongest first
-          if (!used[k] && (markers[k] - c).norm() <= reach_px && (markers[k] - c).dot(a) >= -back_px) {
-            obs[i].markers_px.push_back(markers[k]);
-            obs[i].marker_indices.push_back(0);
-            used[k] = 1;
-            log::debug("detect_stents: stent ", i, " (not observed): its marker at (", fixed(markers[k].x(), 2), " ",
-                       fixed(markers[k].y(), 2), "), ", fixed((markers[k] - c).norm(), 1), " px from its ring fit, ",
-                       fixed((markers[k] - c).dot(a) / r.px_per_mm, 1), " mm along its axis");
-            break;
-          }
-      }
+    if (params.markers_of_unobserved_leg_ends) assign_leg_end_markers(ctx, params, regions, markers, clearing, used, obs);
     unassigned = static_cast<int>(std::count(used.begin(), used.end(), 0));
   } else {
     assign_markers_by_hull(markers, 2.0 * ctx.marker_diameter_mm * ppm, obs, unassigned);
